@@ -1,0 +1,1 @@
+//! The parameter-study orchestration: matrices, case ids, shards, resumable runs.
