@@ -1,0 +1,1 @@
+//! Feature unification only: no code. See `Cargo.toml` for why it exists.
