@@ -1,1 +1,61 @@
-//! placeholder
+//! `wetbed-postproc`: from particle dumps to the free surface, grids and
+//! the overlap error against the experiment (SPEC section 5, the paper's
+//! section 2.4).
+//!
+//! It owns reading dumps (wetbed's own Parquet dumps with `run.json`, and
+//! foreign CSV and VTK dumps), ARC free-surface detection ([`detect_boundary`]),
+//! dummy seeding ([`seed_dummies`]), the spade Delaunay triangulation and the
+//! rule that drops triangles spanning air ([`triangulate`], figure below),
+//! barycentric interpolation, Eq. (18), onto structured grids
+//! ([`interpolate_to_grid`]), the free-surface profile
+//! ([`free_surface_profile`], [`eta`]), streamlines ([`streamlines`]), the
+//! overlap error ([`overlap_error`]) and the `post/` directory of a run
+//! ([`post_run`], contract 4 of ARCHITECTURE.md).
+//!
+//! It never touches the solver (`wetbed-solver` is not a dependency: the
+//! dump file and `run.json` are the interface, read with this crate's own
+//! tolerant structs), never draws figures (that is `wetbed-reports`), and
+//! takes the experimental profiles from `wetbed-reference` without
+//! knowing their files.
+//!
+//! The stages work on one [`Snapshot`] in memory, so the bench and the
+//! reports can call them directly:
+//!
+//! ```text
+//! Snapshot + Walls --detect_boundary--> Boundary --seed_dummies--> Dummies
+//!        --triangulate--> FluidMesh --interpolate_to_grid--> GridFields
+//!        --> eta / streamlines / overlap_error
+//! ```
+//!
+//! The fluid-triangle rule (a triangle is fluid when its centroid lies
+//! within the ARC radius of the particle behind one of its corners):
+//!
+#![doc = concat!("![the fluid-triangle rule](data:image/svg+xml;base64,", include_str!("../docs/fluid-triangle-rule.svg.b64"), ")")]
+//!
+//! (`docs/fluid-triangle-rule.svg`, drawn from a real triangulation by
+//! `cargo run --release -p wetbed-postproc --example triangle_rule_figure`.)
+
+mod arc;
+mod dummies;
+mod error;
+mod grid;
+mod neighbours;
+mod overlap;
+mod snapshot;
+mod streamlines;
+mod surface;
+mod triangulate;
+mod walls;
+
+pub use arc::{Boundary, FreeArc, covered_half_angle, detect_boundary, uncovered_arcs};
+pub use dummies::{Dummies, dummies_on_arc, seed_dummies};
+pub use error::PostError;
+pub use grid::{
+    FLOW_FIELDS, GridFields, GridSpec, NodeValues, barycentric_value, interpolate_to_grid,
+};
+pub use overlap::{OverlapError, overlap_error, point_in_polygon};
+pub use snapshot::Snapshot;
+pub use streamlines::{STREAMLINE_SEED, rk4_step, streamlines, velocity_at};
+pub use surface::{eta, free_surface_profile};
+pub use triangulate::{FluidMesh, Node, is_fluid_triangle, triangulate};
+pub use walls::{Segment, Walls};

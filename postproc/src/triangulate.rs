@@ -1,0 +1,155 @@
+//! Delaunay triangulation of particles and dummies (spade) and the rule
+//! that drops the triangles spanning air (SPEC 5.3).
+//!
+//! The rule: **a triangle is fluid when its centroid lies within the ARC
+//! radius r of the particle behind at least one of its corners** (the
+//! particle itself, or a dummy's parent). The fluid region is thereby the
+//! triangulated union of the particles' ARC disks: a triangle inside the
+//! liquid or along its surface has its centroid in a corner's disk, while a
+//! triangle bridging air (across a gap between blobs, over a cavity, along
+//! the convex hull) has its centroid farther than r from all three. See
+//! `docs/fluid-triangle-rule.svg` and the tests in `tests/fluid_region.rs`.
+
+use crate::{Dummies, PostError, Snapshot};
+use spade::handles::FixedFaceHandle;
+use spade::{DelaunayTriangulation, HasPosition, Point2, Triangulation};
+
+/// A vertex of the triangulation: a fluid particle or a dummy node.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Node {
+    /// Position, m.
+    pub position: Point2<f64>,
+    /// The particle whose fields this node carries: itself, or a dummy's parent.
+    pub parent: u32,
+    /// True for a dummy node (the free surface).
+    pub dummy: bool,
+}
+
+impl HasPosition for Node {
+    type Scalar = f64;
+    fn position(&self) -> Point2<f64> {
+        self.position
+    }
+}
+
+/// The triangulation with its fluid triangles marked.
+pub struct FluidMesh {
+    /// spade's Delaunay triangulation of particles and dummies.
+    pub tri: DelaunayTriangulation<Node>,
+    /// Per face index (spade's, the outer face 0 included): kept as fluid.
+    pub fluid: Vec<bool>,
+    /// ARC radius the rule used, m.
+    pub radius: f64,
+}
+
+/// The fluid-triangle rule (SPEC 5.3): true when the centroid of the
+/// triangle `corners` lies within `radius` of at least one of the
+/// `parents` (the particles behind the corners), all in m.
+pub fn is_fluid_triangle(corners: [[f64; 2]; 3], parents: [[f64; 2]; 3], radius: f64) -> bool {
+    let cx = (corners[0][0] + corners[1][0] + corners[2][0]) / 3.0;
+    let cy = (corners[0][1] + corners[1][1] + corners[2][1]) / 3.0;
+    let r2 = radius * radius;
+    parents
+        .iter()
+        .any(|p| (p[0] - cx) * (p[0] - cx) + (p[1] - cy) * (p[1] - cy) <= r2)
+}
+
+/// Triangulates the fluid particles of `snap` and the `dummies` with
+/// spade's bulk loader and marks the fluid triangles by
+/// [`is_fluid_triangle`] with the ARC `radius` (m).
+pub fn triangulate(
+    snap: &Snapshot,
+    dummies: &Dummies,
+    radius: f64,
+) -> Result<FluidMesh, PostError> {
+    let particles = (0..snap.len()).map(|i| Node {
+        position: Point2::new(snap.x[i], snap.y[i]),
+        parent: i as u32,
+        dummy: false,
+    });
+    let seeded = (0..dummies.len()).map(|k| Node {
+        position: Point2::new(dummies.x[k], dummies.y[k]),
+        parent: dummies.parent[k],
+        dummy: true,
+    });
+    let nodes: Vec<Node> = particles.chain(seeded).collect();
+    let tri = DelaunayTriangulation::<Node>::bulk_load(nodes)
+        .map_err(|e| PostError::Triangulation(format!("{e:?}")))?;
+    let mut fluid = vec![false; tri.num_all_faces()];
+    for face in tri.inner_faces() {
+        let vs = face.vertices();
+        let corners = vs.map(|v| [v.position().x, v.position().y]);
+        let parents = vs.map(|v| {
+            let p = v.data().parent as usize;
+            [snap.x[p], snap.y[p]]
+        });
+        fluid[face.fix().index()] = is_fluid_triangle(corners, parents, radius);
+    }
+    Ok(FluidMesh { tri, fluid, radius })
+}
+
+impl FluidMesh {
+    /// True when inner face `face` is a fluid triangle.
+    pub fn is_fluid(&self, face: FixedFaceHandle<spade::handles::InnerTag>) -> bool {
+        self.fluid[face.index()]
+    }
+
+    /// Total area of the fluid triangles, m^2.
+    pub fn fluid_area(&self) -> f64 {
+        self.tri
+            .inner_faces()
+            .filter(|f| self.fluid[f.fix().index()])
+            .map(|f| f.area())
+            .sum()
+    }
+
+    /// Number of connected fluid regions (fluid triangles joined across
+    /// shared edges): two separate blobs give 2.
+    pub fn region_count(&self) -> usize {
+        let mut parent: Vec<usize> = (0..self.fluid.len()).collect();
+        fn root(parent: &mut [usize], mut k: usize) -> usize {
+            while parent[k] != k {
+                parent[k] = parent[parent[k]];
+                k = parent[k];
+            }
+            k
+        }
+        for face in self
+            .tri
+            .inner_faces()
+            .filter(|f| self.fluid[f.fix().index()])
+        {
+            for edge in face.adjacent_edges() {
+                if let Some(other) = edge.rev().face().as_inner() {
+                    if self.fluid[other.fix().index()] {
+                        let (a, b) = (
+                            root(&mut parent, face.fix().index()),
+                            root(&mut parent, other.fix().index()),
+                        );
+                        parent[a] = b;
+                    }
+                }
+            }
+        }
+        let fluid_faces: Vec<usize> = (0..self.fluid.len()).filter(|&k| self.fluid[k]).collect();
+        let mut roots: Vec<usize> = fluid_faces.iter().map(|&k| root(&mut parent, k)).collect();
+        roots.sort_unstable();
+        roots.dedup();
+        roots.len()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Centroid of (0,0), (3,0), (0,3) is (1,1): at distance sqrt(2) =
+    /// 1.414 from (0,0), so it is fluid for r = 1.5 and not for r = 1.4.
+    #[test]
+    fn the_rule_compares_the_centroid_with_the_radius() {
+        let corners = [[0.0, 0.0], [3.0, 0.0], [0.0, 3.0]];
+        let parents = [[0.0, 0.0], [9.0, 9.0], [9.0, -9.0]];
+        assert!(is_fluid_triangle(corners, parents, 1.5));
+        assert!(!is_fluid_triangle(corners, parents, 1.4));
+    }
+}

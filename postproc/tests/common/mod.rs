@@ -1,0 +1,38 @@
+//! Synthetic particle sets shared by the tests.
+#![allow(dead_code)]
+
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use wetbed_postproc::Snapshot;
+
+/// Particle spacing of the synthetic blocks, m.
+pub const D0: f64 = 0.01;
+
+/// A square lattice block of `nx` x `ny` particles at spacing D0, the
+/// lower-left particle at (x0 + D0/2, y0 + D0/2) as the solver lays it out.
+pub fn block(nx: usize, ny: usize, x0: f64, y0: f64) -> (Vec<f64>, Vec<f64>) {
+    let mut x = Vec::new();
+    let mut y = Vec::new();
+    for j in 0..ny {
+        for i in 0..nx {
+            x.push(x0 + (i as f64 + 0.5) * D0);
+            y.push(y0 + (j as f64 + 0.5) * D0);
+        }
+    }
+    (x, y)
+}
+
+/// Moves every particle by a uniform random offset in [-a, a] per axis
+/// (ChaCha8, fixed seed).
+pub fn jitter(x: &mut [f64], y: &mut [f64], a: f64, seed: u64) {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    for (px, py) in x.iter_mut().zip(y.iter_mut()) {
+        *px += rng.random_range(-a..=a);
+        *py += rng.random_range(-a..=a);
+    }
+}
+
+/// A snapshot at rest from positions.
+pub fn snapshot((x, y): (Vec<f64>, Vec<f64>)) -> Snapshot {
+    Snapshot::at_rest(0.0, x, y)
+}
