@@ -1,7 +1,7 @@
 //! Dummy seeding on the uncovered arcs (SPEC 5.2): the dummy nodes are the
 //! free surface.
 
-use crate::{Boundary, Snapshot};
+use crate::{Boundary, Snapshot, Walls};
 
 /// Dummy nodes: points on the uncovered ARC arcs, each carrying its parent
 /// particle's field values (looked up through `parent`).
@@ -55,6 +55,36 @@ pub fn seed_dummies(snap: &Snapshot, boundary: &Boundary, spacing: f64) -> Dummi
     out
 }
 
+/// The wall nodes (SPEC 5.3, our addition): for every particle closer than
+/// `radius` (m) to a wall segment, the foot of the perpendicular on it when
+/// that lies on the segment, carrying the particle's fields. Walls cover
+/// the arcs facing them, so no dummy is seeded there; these nodes let the
+/// fluid region reach the wall instead of stopping at the particle centres
+/// about d0/2 off it, where it would count as missing water.
+pub fn seed_wall_nodes(snap: &Snapshot, walls: &Walls, radius: f64) -> Dummies {
+    let mut out = Dummies::default();
+    for seg in &walls.segments {
+        let (dx, dy) = (seg.b[0] - seg.a[0], seg.b[1] - seg.a[1]);
+        let len2 = dx * dx + dy * dy;
+        if len2 == 0.0 {
+            continue;
+        }
+        for i in 0..snap.len() {
+            let t = ((snap.x[i] - seg.a[0]) * dx + (snap.y[i] - seg.a[1]) * dy) / len2;
+            if !(0.0..=1.0).contains(&t) {
+                continue;
+            }
+            let (fx, fy) = (seg.a[0] + t * dx, seg.a[1] + t * dy);
+            if (fx - snap.x[i]).hypot(fy - snap.y[i]) < radius {
+                out.x.push(fx);
+                out.y.push(fy);
+                out.parent.push(i as u32);
+            }
+        }
+    }
+    out
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -82,5 +112,29 @@ mod tests {
             assert!((d.y[k] - (3.0 + a.sin())).abs() < 1e-12);
             assert_eq!(d.parent[k], 0);
         }
+    }
+}
+
+#[cfg(test)]
+mod wall_tests {
+    use super::*;
+    use crate::Segment;
+
+    /// A bed at y = 0 under particles at heights 0.5 and 1.5 with r = 1:
+    /// only the lower one (0.5 < 1) gets a wall node, straight below it.
+    #[test]
+    fn only_particles_within_the_radius_get_a_wall_node() {
+        let snap = Snapshot::at_rest(0.0, vec![2.0, 3.0], vec![0.5, 1.5]);
+        let bed = Walls {
+            segments: vec![Segment {
+                a: [0.0, 0.0],
+                b: [5.0, 0.0],
+            }],
+        };
+        let w = seed_wall_nodes(&snap, &bed, 1.0);
+        assert_eq!(
+            (w.x.clone(), w.y.clone(), w.parent.clone()),
+            (vec![2.0], vec![0.0], vec![0])
+        );
     }
 }

@@ -209,11 +209,13 @@ pub fn interpolate_to_grid(mesh: &FluidMesh, spec: &GridSpec, values: &NodeValue
     let mut fluid = vec![false; spec.len()];
     let mut out = vec![f64::NAN; spec.len() * k];
     if mesh.tri.num_inner_faces() > 0 {
-        fluid
-            .par_chunks_mut(spec.nx)
-            .zip(out.par_chunks_mut((spec.nx * k).max(1)))
-            .enumerate()
-            .for_each(|(j, (mask, row))| interpolate_row(mesh, spec, values, j, mask, row));
+        let rows = fluid.par_chunks_mut(spec.nx).enumerate();
+        if k == 0 {
+            rows.for_each(|(j, mask)| interpolate_row(mesh, spec, values, j, mask, &mut []));
+        } else {
+            rows.zip(out.par_chunks_mut(spec.nx * k))
+                .for_each(|((j, mask), row)| interpolate_row(mesh, spec, values, j, mask, row));
+        }
     }
     GridFields {
         spec: *spec,

@@ -28,7 +28,7 @@
 //! ```
 //!
 //! The fluid-triangle rule (a triangle is fluid when its centroid lies
-//! within the ARC radius of the particle behind one of its corners):
+//! within 1.15 ARC radii of the particle behind one of its corners):
 //!
 #![doc = concat!("![the fluid-triangle rule](data:image/svg+xml;base64,", include_str!("../docs/fluid-triangle-rule.svg.b64"), ")")]
 //!
@@ -48,7 +48,7 @@ mod triangulate;
 mod walls;
 
 pub use arc::{Boundary, FreeArc, covered_half_angle, detect_boundary, uncovered_arcs};
-pub use dummies::{Dummies, dummies_on_arc, seed_dummies};
+pub use dummies::{Dummies, dummies_on_arc, seed_dummies, seed_wall_nodes};
 pub use error::PostError;
 pub use grid::{
     FLOW_FIELDS, GridFields, GridSpec, NodeValues, barycentric_value, interpolate_to_grid,
@@ -57,5 +57,7 @@ pub use overlap::{OverlapError, overlap_error, point_in_polygon};
 pub use snapshot::Snapshot;
 pub use streamlines::{STREAMLINE_SEED, rk4_step, streamlines, velocity_at};
 pub use surface::{eta, free_surface_profile};
-pub use triangulate::{FluidMesh, Node, is_fluid_triangle, triangulate};
+pub use triangulate::{
+    FLUID_RULE_SLACK, FluidMesh, Node, NodeKind, is_fluid_triangle, triangulate,
+};
 pub use walls::{Segment, Walls};

@@ -39,7 +39,8 @@ pub fn free_surface_profile(mesh: &FluidMesh) -> Vec<Vec<[f64; 2]>> {
     let is_dummy = |v: usize| {
         tri.vertex(spade::handles::FixedVertexHandle::from_index(v))
             .data()
-            .dummy
+            .kind
+            == crate::NodeKind::Dummy
     };
     let mut lines = Vec::new();
     let mut starts: Vec<usize> = next.keys().copied().collect();

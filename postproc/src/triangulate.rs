@@ -1,13 +1,19 @@
 //! Delaunay triangulation of particles and dummies (spade) and the rule
 //! that drops the triangles spanning air (SPEC 5.3).
 //!
-//! The rule: **a triangle is fluid when its centroid lies within the ARC
-//! radius r of the particle behind at least one of its corners** (the
-//! particle itself, or a dummy's parent). The fluid region is thereby the
+//! The rule: **a triangle is fluid when its centroid lies within
+//! 1.15 r (r the ARC radius) of the particle behind at least one of its
+//! corners** (the particle itself, or a dummy's or wall node's parent). The fluid region is thereby the
 //! triangulated union of the particles' ARC disks: a triangle inside the
 //! liquid or along its surface has its centroid in a corner's disk, while a
 //! triangle bridging air (across a gap between blobs, over a cavity, along
-//! the convex hull) has its centroid farther than r from all three. See
+//! the convex hull) has its centroid farther than r from all three. The
+//! 15 % slack ([`FLUID_RULE_SLACK`]) keeps the thin triangles that bridge
+//! the notch where two surface particles' circles meet: with dummies at
+//! most d0/2 apart their centroid lies up to about 0.06 r outside both
+//! circles, while a triangle bridging air has its centroid at least a third
+//! of the air gap out (0.33 r for the 1 d0 of air between two blobs 3 d0
+//! apart). See
 //! `docs/fluid-triangle-rule.svg` and the tests in `tests/fluid_region.rs`.
 
 use crate::{Dummies, PostError, Snapshot};
@@ -21,8 +27,21 @@ pub struct Node {
     pub position: Point2<f64>,
     /// The particle whose fields this node carries: itself, or a dummy's parent.
     pub parent: u32,
-    /// True for a dummy node (the free surface).
-    pub dummy: bool,
+    /// What the node is.
+    pub kind: NodeKind,
+}
+
+/// The three kinds of triangulation vertex.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum NodeKind {
+    /// A fluid particle.
+    Particle,
+    /// A dummy node on an uncovered ARC arc: the free surface (SPEC 5.2).
+    Dummy,
+    /// A particle's foot on a wall within its ARC circle: it extends the
+    /// fluid region from the particles (which sit about d0/2 off a wall) to
+    /// the wall itself, as the experiment's water does.
+    Wall,
 }
 
 impl HasPosition for Node {
@@ -42,37 +61,50 @@ pub struct FluidMesh {
     pub radius: f64,
 }
 
+/// How far beyond the ARC radius a fluid triangle's centroid may lie, as a
+/// factor of r (see the module doc).
+pub const FLUID_RULE_SLACK: f64 = 1.15;
+
 /// The fluid-triangle rule (SPEC 5.3): true when the centroid of the
-/// triangle `corners` lies within `radius` of at least one of the
-/// `parents` (the particles behind the corners), all in m.
+/// triangle `corners` lies within [`FLUID_RULE_SLACK`] x `radius` of at
+/// least one of the `parents` (the particles behind the corners), all in m.
 pub fn is_fluid_triangle(corners: [[f64; 2]; 3], parents: [[f64; 2]; 3], radius: f64) -> bool {
     let cx = (corners[0][0] + corners[1][0] + corners[2][0]) / 3.0;
     let cy = (corners[0][1] + corners[1][1] + corners[2][1]) / 3.0;
-    let r2 = radius * radius;
+    let r2 = (FLUID_RULE_SLACK * radius).powi(2);
     parents
         .iter()
         .any(|p| (p[0] - cx) * (p[0] - cx) + (p[1] - cy) * (p[1] - cy) <= r2)
 }
 
-/// Triangulates the fluid particles of `snap` and the `dummies` with
-/// spade's bulk loader and marks the fluid triangles by
-/// [`is_fluid_triangle`] with the ARC `radius` (m).
+/// Triangulates the fluid particles of `snap`, the surface `dummies` and
+/// the `wall_nodes` (see [`crate::seed_wall_nodes`]) with spade's bulk
+/// loader and marks the fluid triangles by [`is_fluid_triangle`] with the
+/// ARC `radius` (m).
 pub fn triangulate(
     snap: &Snapshot,
     dummies: &Dummies,
+    wall_nodes: &Dummies,
     radius: f64,
 ) -> Result<FluidMesh, PostError> {
     let particles = (0..snap.len()).map(|i| Node {
         position: Point2::new(snap.x[i], snap.y[i]),
         parent: i as u32,
-        dummy: false,
+        kind: NodeKind::Particle,
     });
-    let seeded = (0..dummies.len()).map(|k| Node {
-        position: Point2::new(dummies.x[k], dummies.y[k]),
-        parent: dummies.parent[k],
-        dummy: true,
-    });
-    let nodes: Vec<Node> = particles.chain(seeded).collect();
+    let seeded = |set: &Dummies, kind: NodeKind| {
+        (0..set.len())
+            .map(|k| Node {
+                position: Point2::new(set.x[k], set.y[k]),
+                parent: set.parent[k],
+                kind,
+            })
+            .collect::<Vec<_>>()
+    };
+    let nodes: Vec<Node> = particles
+        .chain(seeded(dummies, NodeKind::Dummy))
+        .chain(seeded(wall_nodes, NodeKind::Wall))
+        .collect();
     let tri = DelaunayTriangulation::<Node>::bulk_load(nodes)
         .map_err(|e| PostError::Triangulation(format!("{e:?}")))?;
     let mut fluid = vec![false; tri.num_all_faces()];
@@ -144,12 +176,13 @@ mod tests {
     use super::*;
 
     /// Centroid of (0,0), (3,0), (0,3) is (1,1): at distance sqrt(2) =
-    /// 1.414 from (0,0), so it is fluid for r = 1.5 and not for r = 1.4.
+    /// 1.414 from (0,0), so it is fluid for 1.15 r = 1.438 (r = 1.25) and
+    /// not for 1.15 r = 1.380 (r = 1.2).
     #[test]
     fn the_rule_compares_the_centroid_with_the_radius() {
         let corners = [[0.0, 0.0], [3.0, 0.0], [0.0, 3.0]];
         let parents = [[0.0, 0.0], [9.0, 9.0], [9.0, -9.0]];
-        assert!(is_fluid_triangle(corners, parents, 1.5));
-        assert!(!is_fluid_triangle(corners, parents, 1.4));
+        assert!(is_fluid_triangle(corners, parents, 1.25));
+        assert!(!is_fluid_triangle(corners, parents, 1.2));
     }
 }
