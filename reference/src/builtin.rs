@@ -96,6 +96,23 @@ mod tests {
     }
 
     #[test]
+    fn default_threshold_clears_the_digitising_scatter() {
+        // Far-field levels read up to 4.6 cm against the true 3.8 cm: with a
+        // threshold of 0.75 cm such points count as "front" and the first
+        // profile's front jumps to x = 1.0 m, ahead of the later ones; with
+        // 0.5 cm the first two profiles end above the level (no front in
+        // view). With the default 1 cm the fronts advance steadily.
+        let set = spheric_d38();
+        let monotone = |track: &[(f64, f64)]| track.windows(2).all(|w| w[1].1 > w[0].1);
+        let track = set.front_track(crate::DEFAULT_FRONT_THRESHOLD);
+        assert_eq!(track.len(), 8);
+        assert!(monotone(&track), "{track:?}");
+        assert!(track.iter().all(|&(_, x)| x > 0.45 && x < 1.0), "{track:?}");
+        assert!(!monotone(&set.front_track(0.0075)));
+        assert_eq!(set.front_track(0.005).len(), 6);
+    }
+
+    #[test]
     fn every_shipped_file_is_genuine_and_one_changed_digit_makes_it_modified() {
         for (label, bytes) in SHIPPED_FILES {
             let name = format!("{label}.dat");

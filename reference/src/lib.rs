@@ -224,6 +224,27 @@ mod tests {
     }
 
     #[test]
+    fn stoker_fronts_move_at_the_bore_speed_from_the_gate() {
+        // The Stoker profiles carry a vertical bore at x0 + S t, so front
+        // tracking must find it exactly; the last SPHERIC time (0.593 s)
+        // puts the bore past the d38 window (0.38 + 1.1406 * 0.593 = 1.056 m
+        // > 1.037 m) and is left out.
+        for depth in [0.018, 0.038] {
+            let set = resolve(STOKER, depth).unwrap();
+            let track = set.front_track(DEFAULT_FRONT_THRESHOLD);
+            assert_eq!(track.len(), 7);
+            let fit = fit_front_speed(&track).unwrap();
+            let bore_speed = Stoker::new(TANK_DEPTH, depth, G).unwrap().bore_speed();
+            assert!(
+                (fit.speed - bore_speed).abs() < 1e-12,
+                "{} vs {bore_speed}",
+                fit.speed
+            );
+            assert!((fit.intercept - X_GATE).abs() < 1e-12);
+        }
+    }
+
+    #[test]
     fn bad_specs_say_what_was_expected() {
         let err = resolve("stoker:0.1,-2", 0.038).unwrap_err().to_string();
         assert_eq!(

@@ -112,8 +112,14 @@ impl Profile {
     }
 
     /// The bore front: the most downstream x (m) where the surface exceeds
-    /// `depth + threshold`; see [`front_position`].
+    /// `depth + threshold`; see [`front_position`]. `None` also when the
+    /// surface still exceeds that level at the profile's last point: the
+    /// front has then left the profile's window, and its end is no front.
     pub fn front(&self, depth: f64, threshold: f64) -> Option<f64> {
+        let still_high_at_end = self.y[self.y.len() - 1] > depth + threshold;
+        if still_high_at_end {
+            return None;
+        }
         front_position(&self.x, &self.y, depth, threshold)
     }
 }
@@ -217,7 +223,22 @@ mod tests {
         };
         assert_eq!(set.x_window(), (-1.0, 2.0));
         assert_eq!(set.times(), vec![0.1, 0.5]);
-        // Flat at the depth: no front. The triangle exceeds 0.1 + 0.5 up to its x = 2.
-        assert_eq!(set.front_track(0.5), vec![(0.5, 2.0)]);
+        // Flat at the depth: no front. The triangle exceeds 0.1 + 1.95 only
+        // near its apex (2, 3) and ends below that level, so its front is x = 2.
+        assert_eq!(set.front_track(1.95), vec![(0.5, 2.0)]);
+    }
+
+    #[test]
+    fn front_that_left_the_window_is_none() {
+        // Still 3 m high at the last point: the front is beyond x = 2.
+        let p = Profile::new(
+            "p".into(),
+            0.1,
+            vec![0.0, 2.0],
+            vec![3.0, 3.0],
+            ProfileSource::Stoker,
+        );
+        assert_eq!(p.front(1.0, 0.5), None);
+        assert_eq!(crate::front_position(p.x(), p.y(), 1.0, 0.5), Some(2.0));
     }
 }
