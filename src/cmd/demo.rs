@@ -1,11 +1,51 @@
-//! `wetbed demo` (placeholder until its issue lands).
+//! `wetbed demo`: the `quick` matrix end to end, then its report.
+
+use std::path::PathBuf;
+use std::time::Instant;
 
 use clap::Args;
 
-/// Arguments of `wetbed demo`.
-#[derive(Args)]
-pub struct DemoArgs {}
+use crate::study::{self, StudyRequest};
 
-pub fn execute(_args: DemoArgs) -> anyhow::Result<()> {
-    anyhow::bail!("not yet: `demo` is being built")
+/// Arguments of `wetbed demo`.
+#[derive(Args, Debug)]
+#[command(after_help = "Example:
+  wetbed demo --out demo    # then open demo/report/index.html
+
+Runs the `quick` matrix (the six EOS x viscosity cases at the coarsest
+resolution, reduced c0, d = 38 mm) against the shipped SPHERIC profiles,
+post-processes it and writes the report. Run again, it only redraws.")]
+pub struct DemoArgs {
+    /// The study directory.
+    #[arg(long, default_value = "demo")]
+    pub out: PathBuf,
+    /// Cases run at once [default: one per core].
+    #[arg(long, value_name = "N")]
+    pub jobs: Option<usize>,
+}
+
+/// Runs `wetbed demo`.
+pub fn execute(args: DemoArgs) -> anyhow::Result<()> {
+    let start = Instant::now();
+    let request = StudyRequest {
+        matrix: "quick".to_string(),
+        ..StudyRequest::default()
+    };
+    let selection = study::select(&request)?;
+    let done = study::run(&args.out, &selection, args.jobs, false)?;
+    print!("{}", done.describe());
+    write_report(&args.out)?;
+    let index = args.out.join("report").join("index.html");
+    println!(
+        "report: {} ({:.0} s in all)",
+        index.display(),
+        start.elapsed().as_secs_f64()
+    );
+    Ok(())
+}
+
+/// Draws the report of the study in `out`.
+fn write_report(_out: &std::path::Path) -> anyhow::Result<()> {
+    // Gap: wetbed_reports::write_report has not landed yet.
+    anyhow::bail!("the report is not available yet (wetbed_reports::write_report)")
 }

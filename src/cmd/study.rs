@@ -1,11 +1,98 @@
-//! `wetbed study` (placeholder until its issue lands).
+//! `wetbed study`: run and post-process a parameter matrix, resumably.
+
+use std::path::PathBuf;
 
 use clap::Args;
 
-/// Arguments of `wetbed study`.
-#[derive(Args)]
-pub struct StudyArgs {}
+use crate::exit::bad_input;
+use crate::study::{self, StudyRequest};
 
-pub fn execute(_args: StudyArgs) -> anyhow::Result<()> {
-    anyhow::bail!("not yet: `study` is being built")
+/// Arguments of `wetbed study`.
+#[derive(Args, Debug)]
+#[command(after_help = "Examples:
+  wetbed study --list
+  wetbed study --matrix paper --filter res=4 --dry-run
+  wetbed study --matrix paper-d38 --out study-d38
+  wetbed study --matrix paper --reference ~/SPHERIC_TestCase5/ --out study-d18
+  wetbed study --matrix my-matrix.toml --shard 3/8 --jobs 1 --out study
+
+A killed study, run again with the same command, finishes the rest: a case
+whose run and post-processing are complete with the same parameters is never
+recomputed. Shards of one study write into the same STUDY_DIR; every run
+rewrites the study table from all the cases finished so far.")]
+pub struct StudyArgs {
+    /// A built-in matrix (`paper`, `paper-d38`, `quick`; see --list) or a
+    /// matrix TOML file.
+    #[arg(long, default_value = "quick")]
+    pub matrix: String,
+    /// Keep only the cases with these axis values, e.g. `eos=morris,res=4`
+    /// (repeat a key for alternatives: `res=4,res=5`).
+    #[arg(long)]
+    pub filter: Option<String>,
+    /// Run only the K-th of N disjoint parts (1-based), e.g. `2/8`.
+    #[arg(long, value_name = "K/N")]
+    pub shard: Option<String>,
+    /// Cases run at once [default: one per core]; the cores are split
+    /// between them.
+    #[arg(long, value_name = "N")]
+    pub jobs: Option<usize>,
+    /// The study directory.
+    #[arg(long, value_name = "STUDY_DIR")]
+    pub out: Option<PathBuf>,
+    /// Reference to compare with (a name such as `spheric-d38`, `stoker`, or
+    /// SPHERIC archive files) [default: the matrix's].
+    #[arg(long, value_name = "NAME-or-FILE")]
+    pub reference: Option<String>,
+    /// Time shift t_exp - t_sim of the comparison, s [default: the matrix's,
+    /// else 0.043].
+    #[arg(long)]
+    pub shift: Option<f64>,
+    /// Grid spacing of the post-processing, m [default: post's].
+    #[arg(long, value_name = "M")]
+    pub grid: Option<f64>,
+    /// Run again the cases that failed in an earlier run.
+    #[arg(long)]
+    pub retry_failed: bool,
+    /// Print the ids of the cases that would run, one per line, and stop.
+    #[arg(long)]
+    pub dry_run: bool,
+    /// List the built-in matrices and stop.
+    #[arg(long)]
+    pub list: bool,
+    /// Print the summary as JSON on stdout (counts of skipped, run, failed).
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// Runs `wetbed study`.
+pub fn execute(args: StudyArgs) -> anyhow::Result<()> {
+    if args.list {
+        print!("{}", study::list_matrices()?);
+        return Ok(());
+    }
+    let request = StudyRequest {
+        matrix: args.matrix,
+        filter: args.filter,
+        shard: args.shard,
+        reference: args.reference,
+        shift: args.shift,
+        grid: args.grid,
+    };
+    let selection = study::select(&request)?;
+    if args.dry_run {
+        for case in &selection.cases {
+            println!("{}", case.id);
+        }
+        return Ok(());
+    }
+    let out = args
+        .out
+        .ok_or_else(|| bad_input("wetbed study: --out STUDY_DIR is needed (or --dry-run)"))?;
+    let done = study::run(&out, &selection, args.jobs, args.retry_failed)?;
+    if args.json {
+        println!("{}", serde_json::to_string_pretty(&done)?);
+    } else {
+        print!("{}", done.describe());
+    }
+    Ok(())
 }

@@ -1,1 +1,221 @@
-//! The parameter-study orchestration: matrices, case ids, shards, resumable runs.
+//! The parameter-study orchestration: matrices, case ids, filters and
+//! shards, resumable parallel runs, and the study directory.
+//!
+//! The pieces, in the order a study uses them: [`matrix`] expands a named or
+//! TOML matrix into cases with stable ids, [`select`] narrows them
+//! (`--filter`, `--shard`), [`store`] decides per case what is left to do
+//! from what is on disk, [`runner`] computes the rest in parallel through an
+//! [`runner::Engine`]. No physics and no geometry here: the solver and the
+//! post-processor do the work.
+
+pub mod engine;
+pub mod matrix;
+pub mod runner;
+pub mod select;
+pub mod store;
+pub mod table;
+
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+use serde::Serialize;
+use serde_json::{Value, json};
+
+use crate::exit::bad_input;
+use engine::{PostSettings, WetbedEngine, check_case};
+use matrix::{Case, Matrix};
+use runner::{CaseOutcome, Parallelism, Summary};
+use select::{Filter, Shard};
+use store::StudyDir;
+
+/// What the user asked for: a matrix, how to narrow it, how to judge it.
+#[derive(Clone, Debug, Default)]
+pub struct StudyRequest {
+    /// A built-in matrix name or a TOML file.
+    pub matrix: String,
+    /// `--filter` text.
+    pub filter: Option<String>,
+    /// `--shard` text.
+    pub shard: Option<String>,
+    /// `--reference` (overrides the matrix's).
+    pub reference: Option<String>,
+    /// `--shift` (overrides the matrix's).
+    pub shift: Option<f64>,
+    /// `--grid`.
+    pub grid: Option<f64>,
+}
+
+/// The cases a study runs and the options they are post-processed with.
+#[derive(Clone, Debug)]
+pub struct Selection {
+    /// The matrix, with the dump times of its reference added.
+    pub matrix: Matrix,
+    /// The `--filter` as given (stored in `study.json`).
+    pub filter: Option<String>,
+    /// The ids of the filtered matrix, before sharding (every shard agrees).
+    pub filtered_ids: Vec<String>,
+    /// The cases of this run (filtered, then sharded), sorted by id.
+    pub cases: Vec<Case>,
+    /// The post-processing options.
+    pub post: PostSettings,
+}
+
+/// Expands, checks and narrows the matrix of a request. Every problem with
+/// the user's input is a bad-input error (exit code 2).
+pub fn select(request: &StudyRequest) -> anyhow::Result<Selection> {
+    let mut matrix = load_matrix(&request.matrix)?;
+    let shift = request
+        .shift
+        .or(matrix.shift)
+        .unwrap_or(engine::DEFAULT_SHIFT);
+    engine::add_reference_dumps(&mut matrix).map_err(bad_input)?;
+    let mut cases = matrix.cases(check_case).map_err(bad_input)?;
+    if let Some(text) = &request.filter {
+        let filter: Filter = text.parse().map_err(bad_input)?;
+        cases = filter.apply(&matrix, cases).map_err(bad_input)?;
+    }
+    cases.sort_by(|a, b| a.id.cmp(&b.id));
+    let filtered_ids = cases.iter().map(|c| c.id.clone()).collect();
+    if let Some(text) = &request.shard {
+        let shard: Shard = text.parse().map_err(bad_input)?;
+        cases = shard.select(cases);
+    }
+    let reference = request
+        .reference
+        .clone()
+        .unwrap_or_else(|| engine::default_reference(&matrix));
+    let post = PostSettings {
+        reference,
+        shift,
+        grid: request.grid,
+    };
+    Ok(Selection {
+        matrix,
+        filter: request.filter.clone(),
+        filtered_ids,
+        cases,
+        post,
+    })
+}
+
+/// A built-in matrix by name, else a TOML file.
+fn load_matrix(name: &str) -> anyhow::Result<Matrix> {
+    if let Some(m) = matrix::built_in(name) {
+        return Ok(m);
+    }
+    let path = Path::new(name);
+    if path.is_file() {
+        return matrix::from_toml_file(path, check_case).map_err(bad_input);
+    }
+    Err(bad_input(format!(
+        "unknown matrix `{name}`: the built-in ones are {} (see --list), or give a matrix TOML file",
+        matrix::BUILT_IN.join(", ")
+    )))
+}
+
+/// The `--list` text: name, number of cases and description per matrix.
+pub fn list_matrices() -> anyhow::Result<String> {
+    let mut text = String::new();
+    for name in matrix::BUILT_IN {
+        let m = matrix::built_in(name).expect("BUILT_IN names built-in matrices");
+        let axes: Vec<String> = m
+            .axes
+            .iter()
+            .map(|a| format!("{} ({})", a.name, a.values.len()))
+            .collect();
+        writeln!(text, "{name:<10} {:>4} cases  {}", m.len(), m.description)?;
+        writeln!(text, "{:<10}             axes: {}", "", axes.join(" x "))?;
+    }
+    writeln!(
+        text,
+        "\nA matrix can also be a TOML file (axes, fixed parameters, reference, shift);\n\
+         see the README section \"Parameter studies\"."
+    )?;
+    Ok(text)
+}
+
+/// What a study run did, printed at its end.
+#[derive(Clone, Debug, Serialize)]
+pub struct StudyDone {
+    /// The study directory.
+    pub study_dir: PathBuf,
+    /// Counts of this run.
+    #[serde(flatten)]
+    pub summary: Summary,
+    /// Rows in the table (every finished case of the directory, all shards).
+    pub table_rows: usize,
+    /// The Parquet study table.
+    pub table: PathBuf,
+    /// Per case: what was done.
+    pub outcomes: Vec<CaseOutcome>,
+}
+
+impl StudyDone {
+    /// The human summary: counts, failures, where the table is.
+    pub fn describe(&self) -> String {
+        let s = &self.summary;
+        let mut text = format!(
+            "{} cases: {} ran, {} post-processed only, {} already complete, {} failed\n",
+            s.cases, s.ran, s.posted, s.skipped, s.failed
+        );
+        for (id, why) in &s.failures {
+            let _ = writeln!(text, "  failed {id}: {why}");
+        }
+        let _ = writeln!(
+            text,
+            "study table ({} cases): {} (and study.csv)",
+            self.table_rows,
+            self.table.display()
+        );
+        text
+    }
+}
+
+/// Runs a selection in `out`: writes `study.json`, computes what is missing,
+/// then rewrites the study table from every case in `out/cases`.
+pub fn run(
+    out: &Path,
+    selection: &Selection,
+    jobs: Option<usize>,
+    retry_failed: bool,
+) -> anyhow::Result<StudyDone> {
+    if jobs == Some(0) {
+        return Err(bad_input("--jobs must be at least 1"));
+    }
+    let study = StudyDir::new(out);
+    study.prepare()?;
+    study.write_study_json(&study_json(selection))?;
+    let engine = WetbedEngine::new(selection.post.clone(), &selection.matrix).map_err(bad_input)?;
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let parallelism = Parallelism::new(jobs, cores, selection.cases.len());
+    let progress = indicatif::MultiProgress::new();
+    let outcomes = runner::run_cases(
+        &study,
+        &selection.cases,
+        &engine,
+        parallelism,
+        retry_failed,
+        &progress,
+    )?;
+    let rows = table::rows(&study)?;
+    wetbed_reports::write_study_table(study.root(), &rows)?;
+    Ok(StudyDone {
+        study_dir: out.to_path_buf(),
+        summary: Summary::of(&outcomes),
+        table_rows: rows.len(),
+        table: out.join(wetbed_reports::table::STUDY_PARQUET),
+        outcomes,
+    })
+}
+
+/// `study.json`: the matrix as run (without the shard, so every shard of
+/// one study writes the same file).
+fn study_json(selection: &Selection) -> Value {
+    json!({
+        "wetbed_version": env!("CARGO_PKG_VERSION"),
+        "matrix": selection.matrix,
+        "filter": selection.filter,
+        "post": selection.post,
+        "cases": selection.filtered_ids,
+    })
+}

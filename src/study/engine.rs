@@ -1,0 +1,239 @@
+//! The real [`Engine`]: `wetbed_solver::run_case` and
+//! `wetbed_postproc::post_run`, plus the study's choices of reference and
+//! dump times.
+//!
+//! Dump times: unless a matrix sets `at` itself, every case dumps exactly at
+//! the matrix reference's profile times minus the matrix's shift (those up
+//! to `t_end`), so the comparison needs no interpolation in time. They come
+//! from the matrix, not from `--reference` or `--shift`, so judging a study
+//! against another reference re-runs only the post-processing.
+
+use std::path::Path;
+
+use indicatif::ProgressBar;
+use serde::Serialize;
+use serde_json::Value;
+
+use super::matrix::{Matrix, Params};
+use super::runner::Engine;
+
+/// The paper's time shift t_exp - t_sim, s (section 2.4).
+pub const DEFAULT_SHIFT: f64 = 0.043;
+
+/// Dump times are rounded to whole microseconds (so that 0.593 - 0.043 is 0.55).
+const MICROSECONDS_PER_S: f64 = 1e6;
+
+/// Half a microsecond, s: two times closer than this are one.
+const TIME_TOLERANCE: f64 = 0.5e-6;
+
+/// The post-processing options of a study (stored in every case's record:
+/// a change re-runs the post-processing of every case).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct PostSettings {
+    /// Reference name or file(s), as `wetbed post --reference` takes it.
+    pub reference: String,
+    /// Time shift t_exp - t_sim, s.
+    pub shift: f64,
+    /// Grid spacing, m (`None`: post's default).
+    pub grid: Option<f64>,
+}
+
+/// Checks that a parameter table is a case the solver accepts.
+pub fn check_case(params: &Params) -> Result<(), String> {
+    case_config(&Value::Object(params.clone())).map(|_| ())
+}
+
+/// A case table deserialised into the solver's case, defaults filled in,
+/// and range-checked.
+fn case_config(case: &Value) -> Result<wetbed_solver::CaseConfig, String> {
+    let config: wetbed_solver::CaseConfig =
+        serde_json::from_value(case.clone()).map_err(|e| e.to_string())?;
+    config.validate()?;
+    Ok(config)
+}
+
+/// The reference a matrix is judged against when the user gives none: its
+/// own, else the Stoker solution at the SPHERIC profile times the run
+/// reaches (the paper's d = 18 mm profiles cannot be shipped).
+pub fn default_reference(matrix: &Matrix) -> String {
+    if let Some(reference) = &matrix.reference {
+        return reference.clone();
+    }
+    let shift = matrix.shift.unwrap_or(DEFAULT_SHIFT);
+    let reached = reachable_times(matrix, &spheric_times());
+    let times: Vec<String> = spheric_times()
+        .into_iter()
+        .filter(|t| {
+            reached
+                .iter()
+                .any(|r| (t - shift - r).abs() < 2.0 * TIME_TOLERANCE)
+        })
+        .map(|t| format!("{t}"))
+        .collect();
+    format!("{}:{}", wetbed_reference::STOKER, times.join(","))
+}
+
+/// The SPHERIC Test 5 profile times, s.
+fn spheric_times() -> Vec<f64> {
+    wetbed_reference::spheric_d38().times()
+}
+
+/// The simulation times `t_exp - shift` of `times` that lie in (0, t_end],
+/// rounded to whole microseconds.
+fn reachable_times(matrix: &Matrix, times: &[f64]) -> Vec<f64> {
+    let shift = matrix.shift.unwrap_or(DEFAULT_SHIFT);
+    let t_end = fixed_config(matrix).map_or(f64::INFINITY, |c| c.t_end);
+    times
+        .iter()
+        .map(|t| ((t - shift) * MICROSECONDS_PER_S).round() / MICROSECONDS_PER_S)
+        .filter(|&t| t > 0.0 && t <= t_end + TIME_TOLERANCE)
+        .collect()
+}
+
+/// The case of the fixed parameters alone (defaults for the rest).
+fn fixed_config(matrix: &Matrix) -> Option<wetbed_solver::CaseConfig> {
+    case_config(&Value::Object(matrix.fixed.clone())).ok()
+}
+
+/// Adds `at` (the reference's times minus the matrix's shift) to the fixed
+/// parameters unless the matrix sets `at` somewhere.
+pub fn add_reference_dumps(matrix: &mut Matrix) -> Result<(), String> {
+    let sets_at =
+        matrix.fixed.contains_key("at") || matrix.axes.iter().any(|a| a.keys().contains(&"at"));
+    if sets_at {
+        return Ok(());
+    }
+    let times = match &matrix.reference {
+        Some(reference) => wetbed_reference::resolve_spec(reference, None)
+            .map_err(|e| format!("matrix `{}`: reference: {e}", matrix.name))?
+            .times(),
+        None => spheric_times(),
+    };
+    let at = reachable_times(matrix, &times);
+    matrix.fixed.insert("at".to_string(), Value::from(at));
+    Ok(())
+}
+
+/// The solver and the post-processor with a study's post options.
+pub struct WetbedEngine {
+    post: PostSettings,
+}
+
+impl WetbedEngine {
+    /// An engine for `post`; fails when the reference cannot be resolved
+    /// for the depths of the matrix.
+    pub fn new(post: PostSettings, matrix: &Matrix) -> Result<Self, String> {
+        for depth in depths(matrix) {
+            wetbed_reference::resolve(&post.reference, depth)
+                .map_err(|e| format!("--reference {}: {e}", post.reference))?;
+        }
+        Ok(WetbedEngine { post })
+    }
+}
+
+/// The channel depths a matrix's cases have.
+fn depths(matrix: &Matrix) -> Vec<f64> {
+    let mut depths: Vec<f64> = matrix
+        .axes
+        .iter()
+        .flat_map(|a| a.values.iter())
+        .filter_map(|v| v.get("depth").and_then(Value::as_f64))
+        .collect();
+    if depths.is_empty() {
+        depths.extend(fixed_config(matrix).map(|c| c.depth));
+    }
+    depths.sort_by(f64::total_cmp);
+    depths.dedup();
+    depths
+}
+
+impl Engine for WetbedEngine {
+    fn canonical_case(&self, case: &Value) -> Result<Value, String> {
+        let config = case_config(case)?;
+        // Through text, as run.json stores it, so both sides compare alike.
+        let text = serde_json::to_string(&config).map_err(|e| e.to_string())?;
+        serde_json::from_str(&text).map_err(|e| e.to_string())
+    }
+
+    fn post_key(&self) -> Value {
+        serde_json::to_value(&self.post).unwrap_or(Value::Null)
+    }
+
+    fn run(&self, params: &Params, dir: &Path, bar: &ProgressBar) -> Result<(), String> {
+        let config = case_config(&Value::Object(params.clone()))?;
+        let mut sink = BarSink(bar);
+        wetbed_solver::run_case(&config, dir, &mut sink)
+            .map(|_| ())
+            .map_err(|e| e.to_string())
+    }
+
+    fn post(&self, _dir: &Path, _bar: &ProgressBar) -> Result<(), String> {
+        // Gap: wetbed_postproc::post_run (ARCHITECTURE.md contract 4) has not landed yet.
+        Err("post-processing is not available yet (wetbed_postproc::post_run)".to_string())
+    }
+}
+
+/// Shows a run's progress on its bar: simulated time out of t_end.
+struct BarSink<'a>(&'a ProgressBar);
+
+impl wetbed_solver::ProgressSink for BarSink<'_> {
+    fn update(&mut self, p: &wetbed_solver::Progress) {
+        const PER_MILLE: f64 = 1000.0;
+        self.0.set_position((p.time / p.t_end * PER_MILLE) as u64);
+        self.0.set_message(format!(
+            "run t = {:.3}/{} s, {:.0} steps/s",
+            p.time, p.t_end, p.steps_per_s
+        ));
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::study::matrix::built_in;
+
+    #[test]
+    fn quick_dumps_at_every_spheric_time_minus_the_shift() {
+        let mut m = built_in("quick").unwrap();
+        add_reference_dumps(&mut m).unwrap();
+        // 0.156 - 0.043 = 0.113, ..., 0.593 - 0.043 = 0.550 = t_end (kept).
+        let at: Vec<f64> = serde_json::from_value(m.fixed["at"].clone()).unwrap();
+        assert_eq!(at, [0.113, 0.176, 0.238, 0.3, 0.363, 0.425, 0.488, 0.55]);
+    }
+
+    #[test]
+    fn paper_is_judged_against_stoker_at_the_times_it_reaches() {
+        let mut m = built_in("paper").unwrap();
+        add_reference_dumps(&mut m).unwrap();
+        // t_end 0.488 s: the last profile it reaches is 0.531 s (0.531 - 0.043 = 0.488).
+        let at: Vec<f64> = serde_json::from_value(m.fixed["at"].clone()).unwrap();
+        assert_eq!(at.len(), 7);
+        assert_eq!(at[6], 0.488);
+        assert_eq!(
+            default_reference(&m),
+            "stoker:0.156,0.219,0.281,0.343,0.406,0.468,0.531"
+        );
+    }
+
+    #[test]
+    fn the_canonical_case_fills_the_solver_defaults() {
+        let engine = WetbedEngine {
+            post: PostSettings {
+                reference: "stoker".into(),
+                shift: 0.043,
+                grid: None,
+            },
+        };
+        let canonical = engine
+            .canonical_case(&serde_json::json!({"res": 5}))
+            .unwrap();
+        assert_eq!(canonical["res"], 5);
+        assert_eq!(canonical["eos"], "gruneisen");
+        assert!(
+            engine
+                .canonical_case(&serde_json::json!({"bogus": 1}))
+                .is_err()
+        );
+        assert!(check_case(&Params::from_iter([("res".into(), Value::from(0))])).is_err());
+    }
+}

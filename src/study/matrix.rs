@@ -1,0 +1,709 @@
+//! Parameter matrices: named axes of case parameters over fixed ones, the
+//! built-in matrices of the paper, and matrices read from TOML files.
+//!
+//! A matrix is a table of fixed case parameters (keys of
+//! `wetbed_solver::CaseConfig`) and a list of axes. Every axis value is a
+//! table of parameters too: a scalar axis such as `res = [4, 5]` sets one key
+//! per value, a paired axis such as the paper's `(q1, q2)` has tables as
+//! values and sets both keys at once. A case is one choice per axis; its
+//! parameters are the fixed table with the chosen values merged over it,
+//! and the solver's defaults fill the rest when it is deserialised.
+//!
+//! # Case ids
+//!
+//! A case id is the tokens of its axes, in axis order, joined by `_`, e.g.
+//! `gruneisen_q0.1-0_res10_wall1_hdyn`. An axis with a single value is fixed
+//! and gives no token. A value's token is the axis's `labels` entry when the
+//! axis has labels, else the axis `prefix` followed by the value rendered:
+//! a string as itself, a number in its shortest form (`1.0` is `1`), a
+//! table's values in the order of their sorted keys joined by `-`. Any
+//! character outside `A-Z a-z 0-9 . + -` becomes `-`, so an id is a safe
+//! directory name everywhere. A matrix whose ids collide is rejected. Ids do
+//! not depend on `--filter` or `--shard`, so the same case keeps its
+//! directory whatever part of the matrix is run.
+
+use std::fmt;
+use std::path::Path;
+
+use serde::{Deserialize, Serialize};
+use serde_json::{Map, Value};
+
+/// Case parameters: a JSON table with the keys of `wetbed_solver::CaseConfig`.
+pub type Params = Map<String, Value>;
+
+/// Checks that a parameter table is a valid case (the solver's `CaseConfig`
+/// accepts it); the error says what is wrong.
+pub type CaseCheck = fn(&Params) -> Result<(), String>;
+
+/// One axis of a matrix: the values one or more parameters take in turn.
+#[derive(Clone, Debug, Serialize, PartialEq)]
+pub struct Axis {
+    /// The axis name: the parameter key for a scalar axis, a label such as
+    /// `q` for a paired axis. `--filter` uses it.
+    pub name: String,
+    /// What the case-id token starts with (`res` gives `res4`).
+    pub prefix: String,
+    /// Explicit case-id tokens, one per value (overrides prefix + value).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub labels: Option<Vec<String>>,
+    /// The parameter tables the axis takes, in order.
+    pub values: Vec<Params>,
+}
+
+/// A parameter matrix: fixed parameters, axes, and how cases are judged.
+#[derive(Clone, Debug, Serialize, PartialEq)]
+pub struct Matrix {
+    /// Name shown by `--list` and stored in `study.json`.
+    pub name: String,
+    /// One line saying what the matrix is for.
+    pub description: String,
+    /// Parameters every case shares.
+    pub fixed: Params,
+    /// The axes, in case-id order.
+    pub axes: Vec<Axis>,
+    /// The reference the post-processing compares with (a name such as
+    /// `spheric-d38`, or a file); `None` leaves the choice to the user.
+    pub reference: Option<String>,
+    /// Time shift t_exp - t_sim of the comparison, s (`None`: post's default).
+    pub shift: Option<f64>,
+}
+
+/// One case of a matrix: its id, the axis values chosen and its parameters.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Case {
+    /// The stable case id (see the module doc).
+    pub id: String,
+    /// Index of the chosen value on each axis, in axis order.
+    pub choice: Vec<usize>,
+    /// Fixed parameters with the chosen axis values merged over them.
+    pub params: Params,
+}
+
+/// A matrix that cannot be used, with where the problem is.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MatrixError(pub String);
+
+impl fmt::Display for MatrixError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl std::error::Error for MatrixError {}
+
+impl Axis {
+    /// A scalar axis: parameter `key` takes each of `values`.
+    pub fn scalar(key: &str, prefix: &str, values: Vec<Value>) -> Self {
+        let values = values
+            .into_iter()
+            .map(|v| Params::from_iter([(key.to_string(), v)]))
+            .collect();
+        Axis {
+            name: key.to_string(),
+            prefix: prefix.to_string(),
+            labels: None,
+            values,
+        }
+    }
+
+    /// The parameter keys this axis sets (sorted, each once).
+    pub fn keys(&self) -> Vec<&str> {
+        let mut keys: Vec<&str> = self
+            .values
+            .iter()
+            .flat_map(|v| v.keys().map(String::as_str))
+            .collect();
+        keys.sort_unstable();
+        keys.dedup();
+        keys
+    }
+
+    /// The value `index` as a user writes it: the scalar itself for a
+    /// one-key value, the table's values joined by `-` otherwise.
+    pub fn render(&self, index: usize) -> String {
+        render_table(&self.values[index])
+    }
+
+    /// The case-id token of value `index`.
+    pub fn token(&self, index: usize) -> String {
+        let raw = match &self.labels {
+            Some(labels) => labels[index].clone(),
+            None => format!("{}{}", self.prefix, self.render(index)),
+        };
+        filesystem_safe(&raw)
+    }
+}
+
+/// Renders a JSON value for an id or a filter: strings bare, numbers in their
+/// shortest form, arrays and tables as their items joined by `-`.
+pub fn render_value(value: &Value) -> String {
+    match value {
+        Value::String(s) => s.clone(),
+        Value::Number(n) => match n.as_f64() {
+            Some(x) if n.is_f64() => format!("{x}"),
+            _ => n.to_string(),
+        },
+        Value::Bool(b) => b.to_string(),
+        Value::Null => "none".to_string(),
+        Value::Array(items) => items.iter().map(render_value).collect::<Vec<_>>().join("-"),
+        Value::Object(table) => render_table(table),
+    }
+}
+
+/// A table's values in sorted-key order joined by `-` (serde_json keeps the
+/// keys sorted, which makes the rendering independent of how it was written).
+fn render_table(table: &Params) -> String {
+    table
+        .values()
+        .map(render_value)
+        .collect::<Vec<_>>()
+        .join("-")
+}
+
+/// Replaces every character that is not safe in a file name on every system.
+fn filesystem_safe(raw: &str) -> String {
+    raw.chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || matches!(c, '.' | '+' | '-') {
+                c
+            } else {
+                '-'
+            }
+        })
+        .collect()
+}
+
+impl Matrix {
+    /// The axes with more than one value: the ones that make the case ids.
+    fn varying_axes(&self) -> impl Iterator<Item = (usize, &Axis)> {
+        self.axes
+            .iter()
+            .enumerate()
+            .filter(|(_, a)| a.values.len() > 1)
+    }
+
+    /// Number of cases (the product of the axis lengths).
+    pub fn len(&self) -> usize {
+        self.axes.iter().map(|a| a.values.len()).product()
+    }
+
+    /// Every case, in axis order (the last axis varies fastest), each
+    /// checked with `check`. Fails on an invalid case or colliding ids.
+    pub fn cases(&self, check: CaseCheck) -> Result<Vec<Case>, MatrixError> {
+        let mut cases = Vec::with_capacity(self.len());
+        let mut choice = vec![0; self.axes.len()];
+        for _ in 0..self.len() {
+            cases.push(self.case(&choice, check)?);
+            advance(&mut choice, &self.axes);
+        }
+        self.reject_duplicate_ids(&cases)?;
+        Ok(cases)
+    }
+
+    /// The case for one choice of axis values.
+    fn case(&self, choice: &[usize], check: CaseCheck) -> Result<Case, MatrixError> {
+        let mut params = self.fixed.clone();
+        for (axis, &i) in self.axes.iter().zip(choice) {
+            params.extend(axis.values[i].clone());
+        }
+        let tokens: Vec<String> = self
+            .varying_axes()
+            .map(|(k, a)| a.token(choice[k]))
+            .collect();
+        let id = if tokens.is_empty() {
+            "base".to_string()
+        } else {
+            tokens.join("_")
+        };
+        check(&params)
+            .map_err(|e| MatrixError(format!("matrix `{}`, case {id}: {e}", self.name)))?;
+        Ok(Case {
+            id,
+            choice: choice.to_vec(),
+            params,
+        })
+    }
+
+    fn reject_duplicate_ids(&self, cases: &[Case]) -> Result<(), MatrixError> {
+        let mut ids: Vec<&Case> = cases.iter().collect();
+        ids.sort_by(|a, b| a.id.cmp(&b.id));
+        for pair in ids.windows(2) {
+            if pair[0].id == pair[1].id {
+                return Err(MatrixError(format!(
+                    "matrix `{}`: two cases share the id `{}` ({} and {}); give the axes \
+                     distinct prefixes or labels",
+                    self.name,
+                    pair[0].id,
+                    Value::Object(pair[0].params.clone()),
+                    Value::Object(pair[1].params.clone()),
+                )));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Steps a mixed-radix counter over the axes (last axis fastest).
+fn advance(choice: &mut [usize], axes: &[Axis]) {
+    for k in (0..axes.len()).rev() {
+        choice[k] += 1;
+        if choice[k] < axes[k].values.len() {
+            return;
+        }
+        choice[k] = 0;
+    }
+}
+
+/// 10 sqrt(g H) for the tank depth H = 0.15 m, g = 9.81 m/s^2: the usual
+/// weakly compressible reduced speed of sound (SPEC section 3), m/s.
+pub fn reduced_c0() -> f64 {
+    10.0 * (9.81_f64 * 0.15).sqrt()
+}
+
+/// The names of the built-in matrices, in `--list` order.
+pub const BUILT_IN: [&str; 3] = ["paper", "paper-d38", "quick"];
+
+/// A built-in matrix by name.
+pub fn built_in(name: &str) -> Option<Matrix> {
+    match name {
+        "paper" => Some(paper(0.018, 0.488, None)),
+        "paper-d38" => Some(paper(0.038, 0.55, Some("spheric-d38"))),
+        "quick" => Some(quick()),
+        _ => None,
+    }
+}
+
+/// The paper's 144 cases: Table 2 (3 EOS x 2 viscosity pairs) times Table 3
+/// (4 resolutions x 3 wall scalings x static/dynamic h), with penalty walls,
+/// first-order integration and the physical c0 = 1484 m/s.
+fn paper(depth: f64, t_end: f64, reference: Option<&str>) -> Matrix {
+    let (title, ref_note) = match reference {
+        Some(r) => (format!("depth {depth} m"), format!("reference {r}")),
+        None => (
+            format!("depth {depth} m (the paper's)"),
+            "reference: pass --reference with the SPHERIC archive file, else stoker".to_string(),
+        ),
+    };
+    let mut axes = vec![eos_axis(), viscosity_axis()];
+    axes.push(Axis::scalar("res", "res", json_list(&[4, 5, 6, 10])));
+    axes.push(Axis::scalar(
+        "wall_scale",
+        "wall",
+        json_list(&[2.0, 1.0, 0.5]),
+    ));
+    axes.push(smoothing_axis());
+    Matrix {
+        name: if reference.is_some() {
+            "paper-d38"
+        } else {
+            "paper"
+        }
+        .to_string(),
+        description: format!(
+            "the paper's Tables 2 x 3 (144 cases), {title}, c0 1484 m/s, end {t_end} s; {ref_note}"
+        ),
+        fixed: fixed_params(depth, 1484.0, t_end),
+        axes,
+        reference: reference.map(str::to_string),
+        shift: Some(0.043),
+    }
+}
+
+/// The demo's matrix: the six EOS x viscosity cases at the coarsest
+/// resolution with the reduced c0, against the shipped d = 38 mm profiles.
+fn quick() -> Matrix {
+    let c0 = (reduced_c0() * 10.0).round() / 10.0;
+    let mut fixed = fixed_params(0.038, c0, 0.55);
+    fixed.insert("res".into(), Value::from(4));
+    fixed.insert("wall_scale".into(), Value::from(1.0));
+    fixed.insert("h".into(), Value::from("static"));
+    Matrix {
+        name: "quick".to_string(),
+        description: format!(
+            "the six EOS x viscosity cases, res 4, c0 {c0} m/s (10 sqrt(g H)), depth 0.038 m, \
+             reference spheric-d38; the demo's matrix"
+        ),
+        fixed,
+        axes: vec![eos_axis(), viscosity_axis()],
+        reference: Some("spheric-d38".to_string()),
+        shift: Some(0.043),
+    }
+}
+
+fn fixed_params(depth: f64, c0: f64, t_end: f64) -> Params {
+    Params::from_iter([
+        ("depth".to_string(), Value::from(depth)),
+        ("c0".to_string(), Value::from(c0)),
+        ("walls".to_string(), Value::from("penalty")),
+        ("integrator".to_string(), Value::from("symplectic-euler")),
+        ("t_end".to_string(), Value::from(t_end)),
+    ])
+}
+
+/// Table 2's equations of state.
+fn eos_axis() -> Axis {
+    let names = ["gruneisen", "linear-polynomial", "morris"];
+    Axis::scalar("eos", "", names.iter().map(|&n| Value::from(n)).collect())
+}
+
+/// Table 2's artificial-viscosity pairs (q1, q2) = (0.1, 0) and (1, 1).
+fn viscosity_axis() -> Axis {
+    let pair = |q1: f64, q2: f64| {
+        Params::from_iter([("q1".to_string(), q1.into()), ("q2".to_string(), q2.into())])
+    };
+    Axis {
+        name: "q".to_string(),
+        prefix: "q".to_string(),
+        labels: None,
+        values: vec![pair(0.1, 0.0), pair(1.0, 1.0)],
+    }
+}
+
+/// Table 3's static and dynamic smoothing length.
+fn smoothing_axis() -> Axis {
+    let mut axis = Axis::scalar("h", "h", vec!["static".into(), "dynamic".into()]);
+    axis.labels = Some(vec!["hstatic".to_string(), "hdyn".to_string()]);
+    axis
+}
+
+fn json_list<T: Into<Value> + Copy>(values: &[T]) -> Vec<Value> {
+    values.iter().map(|&v| v.into()).collect()
+}
+
+/// The TOML form of a matrix file.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct MatrixFile {
+    name: Option<String>,
+    #[serde(default)]
+    description: String,
+    reference: Option<String>,
+    shift: Option<f64>,
+    fixed: Option<toml::Spanned<toml::Table>>,
+    #[serde(default, rename = "axis")]
+    axes: Vec<AxisFile>,
+}
+
+/// One `[[axis]]` of a matrix file.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct AxisFile {
+    name: toml::Spanned<String>,
+    prefix: Option<String>,
+    labels: Option<toml::Spanned<Vec<String>>>,
+    values: toml::Spanned<Vec<toml::Spanned<toml::Value>>>,
+}
+
+/// Reads a matrix from a TOML file (the format is in the README); every
+/// error names the file and, where it can, the line and column.
+pub fn from_toml_file(path: &Path, check: CaseCheck) -> Result<Matrix, MatrixError> {
+    let text = std::fs::read_to_string(path).map_err(|e| {
+        MatrixError(format!(
+            "{}: cannot read the matrix file: {e}",
+            path.display()
+        ))
+    })?;
+    from_toml_str(&text, path, check)
+}
+
+/// Parses a matrix file's text; `path` is only used in messages and for the
+/// default name (the file stem).
+pub fn from_toml_str(text: &str, path: &Path, check: CaseCheck) -> Result<Matrix, MatrixError> {
+    let at = |span: std::ops::Range<usize>, msg: String| {
+        let (line, col) = line_col(text, span.start);
+        MatrixError(format!("{}:{line}:{col}: {msg}", path.display()))
+    };
+    let file: MatrixFile = toml::from_str(text).map_err(|e| match e.span() {
+        Some(span) => at(span, e.message().to_string()),
+        None => MatrixError(format!("{}: {}", path.display(), e.message())),
+    })?;
+    let (fixed_span, fixed_table) = match file.fixed {
+        Some(fixed) => (fixed.span(), fixed.into_inner()),
+        None => (0..0, toml::Table::new()),
+    };
+    let fixed = to_params(&toml::Value::Table(fixed_table));
+    check(&fixed).map_err(|e| at(fixed_span, format!("[fixed]: {e}")))?;
+    let mut axes = Vec::with_capacity(file.axes.len());
+    for axis in file.axes {
+        axes.push(axis_from_file(axis, &fixed, check, &at)?);
+    }
+    let name = file.name.unwrap_or_else(|| {
+        path.file_stem()
+            .map_or("matrix".into(), |s| s.to_string_lossy().into_owned())
+    });
+    let matrix = Matrix {
+        name,
+        description: file.description,
+        fixed,
+        axes,
+        reference: file.reference,
+        shift: file.shift,
+    };
+    reject_repeated_axes(&matrix)
+        .map_err(|msg| MatrixError(format!("{}: {msg}", path.display())))?;
+    Ok(matrix)
+}
+
+fn axis_from_file(
+    axis: AxisFile,
+    fixed: &Params,
+    check: CaseCheck,
+    at: &dyn Fn(std::ops::Range<usize>, String) -> MatrixError,
+) -> Result<Axis, MatrixError> {
+    let name = axis.name.get_ref().clone();
+    let values_span = axis.values.span();
+    let raw_values = axis.values.into_inner();
+    if raw_values.is_empty() {
+        return Err(at(values_span, format!("axis `{name}` has no values")));
+    }
+    let mut values = Vec::with_capacity(raw_values.len());
+    for raw in raw_values {
+        let span = raw.span();
+        let params = match raw.into_inner() {
+            toml::Value::Table(t) => to_params(&toml::Value::Table(t)),
+            scalar => Params::from_iter([(name.clone(), to_json(&scalar))]),
+        };
+        let mut merged = fixed.clone();
+        merged.extend(params.clone());
+        check(&merged).map_err(|e| at(span, format!("axis `{name}`: {e}")))?;
+        values.push(params);
+    }
+    let labels = match axis.labels {
+        Some(labels) if labels.get_ref().len() != values.len() => {
+            return Err(at(
+                labels.span(),
+                format!(
+                    "axis `{name}` has {} labels for {} values",
+                    labels.get_ref().len(),
+                    values.len()
+                ),
+            ));
+        }
+        other => other.map(toml::Spanned::into_inner),
+    };
+    let prefix = axis.prefix.unwrap_or_default();
+    Ok(Axis {
+        name,
+        prefix,
+        labels,
+        values,
+    })
+}
+
+/// Two axes with one name would make `--filter` ambiguous.
+fn reject_repeated_axes(matrix: &Matrix) -> Result<(), String> {
+    for (i, a) in matrix.axes.iter().enumerate() {
+        if matrix.axes[..i].iter().any(|b| b.name == a.name) {
+            return Err(format!("the axis `{}` is given twice", a.name));
+        }
+    }
+    Ok(())
+}
+
+fn to_json(value: &toml::Value) -> Value {
+    serde_json::to_value(value).unwrap_or(Value::Null)
+}
+
+fn to_params(value: &toml::Value) -> Params {
+    match to_json(value) {
+        Value::Object(map) => map,
+        _ => Params::new(),
+    }
+}
+
+/// 1-based line and column of a byte offset.
+fn line_col(text: &str, offset: usize) -> (usize, usize) {
+    let before = &text[..offset.min(text.len())];
+    let line = before.matches('\n').count() + 1;
+    let col = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+    (line, col)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Accepts any table: these tests are about the matrix, not the solver.
+    fn any_case(_: &Params) -> Result<(), String> {
+        Ok(())
+    }
+
+    /// Rejects the key `bogus`, as the solver's `deny_unknown_fields` would.
+    fn no_bogus(params: &Params) -> Result<(), String> {
+        match params.contains_key("bogus") {
+            true => Err("unknown field `bogus`".to_string()),
+            false => Ok(()),
+        }
+    }
+
+    #[test]
+    fn paper_matrix_has_144_unique_ids_of_the_documented_form() {
+        let cases = built_in("paper").unwrap().cases(any_case).unwrap();
+        assert_eq!(cases.len(), 3 * 2 * 4 * 3 * 2);
+        let mut ids: Vec<&str> = cases.iter().map(|c| c.id.as_str()).collect();
+        ids.sort_unstable();
+        ids.dedup();
+        assert_eq!(ids.len(), 144);
+        assert!(ids.contains(&"gruneisen_q0.1-0_res10_wall1_hdyn"));
+        assert!(ids.contains(&"linear-polynomial_q1-1_res4_wall0.5_hstatic"));
+        assert!(ids.contains(&"morris_q1-1_res6_wall2_hdyn"));
+    }
+
+    #[test]
+    fn a_case_merges_its_axis_values_over_the_fixed_parameters() {
+        let cases = built_in("paper").unwrap().cases(any_case).unwrap();
+        let case = cases
+            .iter()
+            .find(|c| c.id == "morris_q1-1_res5_wall0.5_hdyn")
+            .unwrap();
+        assert_eq!(case.params["eos"], "morris");
+        assert_eq!(case.params["q1"], 1.0);
+        assert_eq!(case.params["q2"], 1.0);
+        assert_eq!(case.params["res"], 5);
+        assert_eq!(case.params["wall_scale"], 0.5);
+        assert_eq!(case.params["h"], "dynamic");
+        assert_eq!(case.params["depth"], 0.018);
+        assert_eq!(case.params["c0"], 1484.0);
+    }
+
+    #[test]
+    fn quick_matrix_ids_carry_only_the_axes_that_vary() {
+        let quick = built_in("quick").unwrap();
+        let ids: Vec<String> = quick
+            .cases(any_case)
+            .unwrap()
+            .into_iter()
+            .map(|c| c.id)
+            .collect();
+        assert_eq!(ids.len(), 6);
+        assert_eq!(ids[0], "gruneisen_q0.1-0");
+        // 10 sqrt(9.81 * 0.15) = 12.128 m/s, rounded to 0.1 m/s.
+        assert_eq!(quick.fixed["c0"], 12.1);
+    }
+
+    #[test]
+    fn numbers_render_in_shortest_form() {
+        assert_eq!(render_value(&Value::from(1.0)), "1");
+        assert_eq!(render_value(&Value::from(0.1)), "0.1");
+        assert_eq!(render_value(&Value::from(10)), "10");
+        assert_eq!(
+            render_value(&serde_json::json!({"q2": 0.0, "q1": 0.1})),
+            "0.1-0"
+        );
+    }
+
+    #[test]
+    fn unsafe_characters_become_dashes() {
+        let axis = Axis::scalar("reference", "", vec![Value::from("a/b c:d")]);
+        assert_eq!(axis.token(0), "a-b-c-d");
+    }
+
+    #[test]
+    fn colliding_ids_are_rejected() {
+        let mut m = built_in("quick").unwrap();
+        m.axes.push(Axis::scalar("res", "", json_list(&[1, 2])));
+        m.axes
+            .push(Axis::scalar("dump_every", "", json_list(&[1, 2])));
+        m.axes[2].labels = Some(vec!["x".into(), "x".into()]);
+        m.axes[3].labels = Some(vec!["y".into(), "y".into()]);
+        let err = m.cases(any_case).unwrap_err();
+        assert!(err.0.contains("share the id"), "{err}");
+    }
+
+    const TINY: &str = r#"
+name = "tiny"
+description = "a test"
+reference = "spheric-d38"
+shift = 0.043
+
+[fixed]
+depth = 0.038
+t_end = 0.2
+
+[[axis]]
+name = "eos"
+values = ["gruneisen", "morris"]
+
+[[axis]]
+name = "q"
+prefix = "q"
+values = [{ q1 = 0.1, q2 = 0.0 }, { q1 = 1.0, q2 = 1.0 }]
+
+[[axis]]
+name = "h"
+labels = ["hstatic", "hdyn"]
+values = ["static", "dynamic"]
+"#;
+
+    #[test]
+    fn a_toml_matrix_reads_axes_in_file_order() {
+        let m = from_toml_str(TINY, Path::new("tiny.toml"), any_case).unwrap();
+        assert_eq!(m.name, "tiny");
+        assert_eq!(m.reference.as_deref(), Some("spheric-d38"));
+        let ids: Vec<String> = m
+            .cases(any_case)
+            .unwrap()
+            .into_iter()
+            .map(|c| c.id)
+            .collect();
+        assert_eq!(
+            ids,
+            [
+                "gruneisen_q0.1-0_hstatic",
+                "gruneisen_q0.1-0_hdyn",
+                "gruneisen_q1-1_hstatic",
+                "gruneisen_q1-1_hdyn",
+                "morris_q0.1-0_hstatic",
+                "morris_q0.1-0_hdyn",
+                "morris_q1-1_hstatic",
+                "morris_q1-1_hdyn",
+            ]
+        );
+    }
+
+    #[test]
+    fn a_bad_axis_value_names_file_line_and_column() {
+        let text = TINY.replace("{ q1 = 1.0, q2 = 1.0 }", "{ q1 = 1.0, bogus = 1 }");
+        let err = from_toml_str(&text, Path::new("m.toml"), no_bogus).unwrap_err();
+        // TINY's line 18 (its leading newline makes line 1 empty); column 35 is
+        // the `{` of the second table: 10 for `values = [`, 22 for the first
+        // table, 2 for `, `.
+        assert_eq!(
+            err.0, "m.toml:18:35: axis `q`: unknown field `bogus`",
+            "{err}"
+        );
+    }
+
+    #[test]
+    fn a_syntax_error_names_file_and_line() {
+        let err =
+            from_toml_str("[fixed]\ndepth = = 1\n", Path::new("m.toml"), any_case).unwrap_err();
+        assert!(err.0.starts_with("m.toml:2:"), "{err}");
+    }
+
+    #[test]
+    fn an_unknown_top_level_key_is_rejected() {
+        let err = from_toml_str("nmae = \"x\"\n", Path::new("m.toml"), any_case).unwrap_err();
+        assert!(
+            err.0.starts_with("m.toml:1:1:") && err.0.contains("nmae"),
+            "{err}"
+        );
+    }
+
+    #[test]
+    fn labels_must_match_the_values() {
+        let text = TINY.replace("[\"hstatic\", \"hdyn\"]", "[\"hstatic\"]");
+        let err = from_toml_str(&text, Path::new("m.toml"), any_case).unwrap_err();
+        assert!(err.0.contains("1 labels for 2 values"), "{err}");
+    }
+
+    #[test]
+    fn a_bad_fixed_parameter_is_reported_at_the_fixed_table() {
+        let text = TINY.replace("t_end = 0.2", "t_end = 0.2\nbogus = 3");
+        let err = from_toml_str(&text, Path::new("m.toml"), no_bogus).unwrap_err();
+        assert!(
+            err.0.starts_with("m.toml:7:") && err.0.contains("[fixed]"),
+            "{err}"
+        );
+    }
+}

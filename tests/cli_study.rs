@@ -1,0 +1,254 @@
+//! End-to-end tests of `wetbed study` through the binary: dry runs of the
+//! paper matrix (ids, filters, shards), input errors, and a study killed
+//! with SIGKILL and run again.
+
+use std::collections::BTreeSet;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output, Stdio};
+use std::time::{Duration, Instant, SystemTime};
+
+fn wetbed(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_wetbed"))
+        .args(args)
+        .output()
+        .expect("the wetbed binary runs")
+}
+
+fn stdout_lines(output: &Output) -> Vec<String> {
+    assert!(
+        output.status.success(),
+        "wetbed failed: {}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    String::from_utf8(output.stdout.clone())
+        .unwrap()
+        .lines()
+        .map(str::to_string)
+        .collect()
+}
+
+fn dry_run(extra: &[&str]) -> Vec<String> {
+    let mut args = vec!["study", "--matrix", "paper", "--dry-run"];
+    args.extend_from_slice(extra);
+    stdout_lines(&wetbed(&args))
+}
+
+#[test]
+fn the_paper_matrix_has_144_unique_ids_and_res_4_has_36() {
+    let all = dry_run(&[]);
+    assert_eq!(all.len(), 144);
+    assert_eq!(all.iter().collect::<BTreeSet<_>>().len(), 144);
+    // A dry run prints ids and nothing else: each line is one safe name.
+    for id in &all {
+        assert!(
+            id.chars()
+                .all(|c| c.is_ascii_alphanumeric() || "._+-".contains(c)),
+            "{id}"
+        );
+    }
+    assert!(all.contains(&"gruneisen_q0.1-0_res10_wall1_hdyn".to_string()));
+    let res4 = dry_run(&["--filter", "res=4"]);
+    assert_eq!(res4.len(), 36);
+    assert!(res4.iter().all(|id| id.contains("_res4_")));
+}
+
+#[test]
+fn three_shards_cover_the_paper_matrix_exactly_once() {
+    let all: BTreeSet<String> = dry_run(&[]).into_iter().collect();
+    let mut seen = Vec::new();
+    for k in 1..=3 {
+        let part = dry_run(&["--shard", &format!("{k}/3")]);
+        // 144 / 3 = 48 per shard.
+        assert_eq!(part.len(), 48, "shard {k}/3");
+        seen.extend(part);
+    }
+    assert_eq!(seen.len(), 144);
+    assert_eq!(seen.into_iter().collect::<BTreeSet<_>>(), all);
+}
+
+#[test]
+fn an_unknown_filter_key_is_bad_input_and_lists_the_axes() {
+    let out = wetbed(&[
+        "study",
+        "--matrix",
+        "paper",
+        "--filter",
+        "colour=red",
+        "--dry-run",
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("`colour` is not an axis of matrix `paper`; its axes are eos, q (q1, q2), res, wall_scale, h"),
+        "{err}"
+    );
+}
+
+#[test]
+fn a_bad_matrix_file_names_file_and_line() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("bad.toml");
+    std::fs::write(
+        &path,
+        "[fixed]\nres = 4\n\n[[axis]]\nname = \"eos\"\nvalues = [\"water\"]\n",
+    )
+    .unwrap();
+    let out = wetbed(&["study", "--matrix", path.to_str().unwrap(), "--dry-run"]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains(&format!("{}:6:", path.display())), "{err}");
+    assert!(err.contains("water"), "{err}");
+}
+
+#[test]
+fn list_names_the_built_in_matrices() {
+    let text = stdout_lines(&wetbed(&["study", "--list"])).join("\n");
+    for name in ["paper ", "paper-d38", "quick"] {
+        assert!(text.contains(name), "{text}");
+    }
+    assert!(text.contains(" 144 cases"), "{text}");
+}
+
+/// Four very coarse, short cases (a few seconds each): two EOS x two
+/// viscosity pairs at res 3, reduced c0, judged against Stoker at the two
+/// first SPHERIC times.
+const TINY_MATRIX: &str = r#"
+description = "kill-and-resume test"
+reference = "stoker:0.156,0.219"
+shift = 0.043
+
+[fixed]
+depth = 0.038
+res = 3
+c0 = 12.1
+t_end = 0.18
+dump_every = 0.0
+
+[[axis]]
+name = "eos"
+values = ["morris", "linear-polynomial"]
+
+[[axis]]
+name = "q"
+prefix = "q"
+values = [{ q1 = 0.1, q2 = 0.0 }, { q1 = 1.0, q2 = 1.0 }]
+"#;
+
+fn study_command(matrix: &Path, out: &Path) -> Command {
+    let mut cmd = Command::new(env!("CARGO_BIN_EXE_wetbed"));
+    cmd.args(["study", "--jobs", "1", "--json", "--matrix"])
+        .arg(matrix)
+        .arg("--out")
+        .arg(out);
+    cmd
+}
+
+fn summary(output: &Output) -> serde_json::Value {
+    assert!(
+        output.status.success(),
+        "study failed: {}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    serde_json::from_slice(&output.stdout).expect("--json prints JSON")
+}
+
+/// The cases the study has recorded as finished, with the modification
+/// times of their run.json and metrics.json.
+fn finished_cases(out: &Path) -> Vec<(String, SystemTime, SystemTime)> {
+    let mut done = Vec::new();
+    let Ok(entries) = std::fs::read_dir(out.join("cases")) else {
+        return done;
+    };
+    for entry in entries.flatten() {
+        let dir: PathBuf = entry.path();
+        let record = std::fs::read_to_string(dir.join("study-case.json")).unwrap_or_default();
+        if !record.contains("\"status\": \"ok\"") {
+            continue;
+        }
+        let mtime = |p: &Path| std::fs::metadata(p).unwrap().modified().unwrap();
+        let name = entry.file_name().to_string_lossy().into_owned();
+        done.push((
+            name,
+            mtime(&dir.join("run.json")),
+            mtime(&dir.join("post/metrics.json")),
+        ));
+    }
+    done.sort();
+    done
+}
+
+/// The study table without its wall-time column (the one number that
+/// differs between two runs of the same cases).
+fn table_without_wall_time(out: &Path) -> Vec<wetbed_reports::StudyRow> {
+    let mut rows = wetbed_reports::read_study_table(out).expect("the study table reads back");
+    for row in &mut rows {
+        row.wall_time_s = 0.0;
+    }
+    rows
+}
+
+#[test]
+fn a_killed_study_resumes_without_recomputing_and_gives_the_same_table() {
+    let dir = tempfile::tempdir().unwrap();
+    let matrix = dir.path().join("tiny.toml");
+    std::fs::write(&matrix, TINY_MATRIX).unwrap();
+
+    // Uninterrupted.
+    let whole = dir.path().join("whole");
+    let first = summary(&study_command(&matrix, &whole).output().unwrap());
+    assert_eq!(
+        (first["cases"].as_u64(), first["ran"].as_u64()),
+        (Some(4), Some(4))
+    );
+    assert_eq!(first["failed"].as_u64(), Some(0), "{first}");
+
+    // Killed as soon as the first case is complete.
+    let killed = dir.path().join("killed");
+    let mut child = study_command(&matrix, &killed)
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    let start = Instant::now();
+    while finished_cases(&killed).is_empty() {
+        assert!(
+            start.elapsed() < Duration::from_secs(120),
+            "no case finished"
+        );
+        assert!(
+            child.try_wait().unwrap().is_none(),
+            "the study ended before it was killed"
+        );
+        std::thread::sleep(Duration::from_millis(10));
+    }
+    child.kill().unwrap(); // SIGKILL
+    child.wait().unwrap();
+    let before = finished_cases(&killed);
+    assert!(
+        (1..4).contains(&before.len()),
+        "{} cases finished",
+        before.len()
+    );
+
+    // Run again: the finished cases are skipped and their files untouched.
+    let second = summary(&study_command(&matrix, &killed).output().unwrap());
+    assert_eq!(
+        second["skipped"].as_u64(),
+        Some(before.len() as u64),
+        "{second}"
+    );
+    assert_eq!(
+        second["ran"].as_u64(),
+        Some(4 - before.len() as u64),
+        "{second}"
+    );
+    let after = finished_cases(&killed);
+    assert_eq!(after.len(), 4);
+    for case in &before {
+        assert!(after.contains(case), "{} was recomputed", case.0);
+    }
+    assert_eq!(
+        table_without_wall_time(&killed),
+        table_without_wall_time(&whole)
+    );
+}
