@@ -98,9 +98,7 @@ pub enum ReferenceError {
     },
 
     /// The reference set is for another channel depth than the run.
-    #[error(
-        "reference '{name}' is for channel depth d = {set_depth} m, but the run has d = {depth} m"
-    )]
+    #[error("reference '{name}' is for channel depth d = {set_depth} m, not d = {depth} m")]
     DepthMismatch {
         /// The set's name.
         name: String,

@@ -206,7 +206,7 @@ mod tests {
         let err = resolve("spheric-d38", 0.018).unwrap_err().to_string();
         assert_eq!(
             err,
-            "reference 'spheric-d38' is for channel depth d = 0.038 m, but the run has d = 0.018 m"
+            "reference 'spheric-d38' is for channel depth d = 0.038 m, not d = 0.018 m"
         );
     }
 

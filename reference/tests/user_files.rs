@@ -78,7 +78,7 @@ fn a_folder_is_a_reference_set_with_times_from_the_list() {
     }
     let err = resolve(spec, 0.018).unwrap_err().to_string();
     assert!(
-        err.contains("is for channel depth d = 0.038 m, but the run has d = 0.018 m"),
+        err.contains("is for channel depth d = 0.038 m, not d = 0.018 m"),
         "{err}"
     );
 }
