@@ -1,1 +1,49 @@
-//! placeholder
+//! `wetbed-solver`: a compact 2D weakly compressible SPH solver for the
+//! SPHERIC wet-bed dam break, set up as the paper's (Jonsson et al. 2015,
+//! LS-DYNA) model with every parameter the paper varies as a case field.
+//!
+//! It owns: the case ([`CaseConfig`], SPEC section 1) and its geometry and
+//! particle lattice; the physics of SPEC sections 2-4, one trait per concept
+//! and one file per variant ([`kernel`], [`eos`], [`walls`], [`integrator`]),
+//! the Monaghan viscosity, the smoothing length and the time step; the
+//! neighbour search (a cell-linked list, particles sorted by cell) and the
+//! one pair loop ([`rates`]) that gives every rate, on rayon threads with
+//! results that do not depend on the thread count; and the output of a run
+//! ([`run_case`]: Parquet dumps, optional VTK, `run.json`, all atomic).
+//!
+//! It never touches post-processing, reference data, figures or the
+//! command line, and depends on no other wetbed crate: the dump files and
+//! run.json are its whole interface (ARCHITECTURE.md contracts 1-3).
+
+#![warn(missing_docs)]
+
+pub mod bench;
+pub mod config;
+pub mod constants;
+pub mod counters;
+pub mod eos;
+pub mod error;
+pub mod geometry;
+pub mod integrator;
+pub mod kernel;
+pub mod neighbours;
+pub mod output;
+pub mod particles;
+pub mod rates;
+pub mod run;
+pub mod simulation;
+pub mod smoothing;
+pub mod timestep;
+pub mod viscosity;
+pub mod walls;
+
+pub use bench::{BenchConfig, BenchReport, bench};
+pub use config::{
+    CaseConfig, EosKind, IntegratorKind, MomentumForm, SmoothingFactor, SmoothingMode, WallKind,
+};
+pub use counters::Counters;
+pub use error::SolverError;
+pub use geometry::Geometry;
+pub use output::manifest::{DumpEntry, ParticleCounts, RunManifest, RunStatus};
+pub use run::{NoProgress, Progress, ProgressSink, RunSummary, run_case};
+pub use simulation::Simulation;

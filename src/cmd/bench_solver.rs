@@ -1,11 +1,80 @@
-//! `wetbed bench_solver` (placeholder until its issue lands).
+//! `wetbed bench solver`: pair interactions and steps per second on the res-10 case.
 
 use clap::Args;
+use wetbed_solver::{BenchConfig, BenchReport, CaseConfig};
 
-/// Arguments of `wetbed bench_solver`.
+use crate::exit::bad_input;
+
+/// Arguments of `wetbed bench solver`.
 #[derive(Args)]
-pub struct BenchSolverArgs {}
+#[command(after_help = "Examples:
+  wetbed bench solver                  # 1 and 2 threads, one table
+  wetbed bench solver --threads 2 --json")]
+pub struct BenchSolverArgs {
+    /// Rayon threads; without it, 1 thread then 2.
+    #[arg(long)]
+    threads: Option<usize>,
+    /// Steps timed (after 5 warm-up steps).
+    #[arg(long, default_value_t = 200)]
+    steps: u64,
+    /// Resolution N of the depth-0.018 case (10: about 26,500 particles).
+    #[arg(long, default_value_t = 10)]
+    res: u32,
+    /// Print one JSON object per thread count (one line each) instead of a table.
+    #[arg(long)]
+    json: bool,
+}
 
-pub fn execute(_args: BenchSolverArgs) -> anyhow::Result<()> {
-    anyhow::bail!("not yet: `bench_solver` is being built")
+pub fn execute(args: BenchSolverArgs) -> anyhow::Result<()> {
+    if args.threads == Some(0) || args.steps == 0 || args.res == 0 {
+        return Err(bad_input("--threads, --steps and --res must be at least 1"));
+    }
+    let thread_counts = match args.threads {
+        Some(n) => vec![n],
+        None => vec![1, 2],
+    };
+    for threads in thread_counts {
+        let config = BenchConfig {
+            case: CaseConfig {
+                res: args.res,
+                ..CaseConfig::default()
+            },
+            steps: args.steps,
+            threads,
+            ..BenchConfig::default()
+        };
+        let report = wetbed_solver::bench(&config)?;
+        if args.json {
+            println!("{}", serde_json::to_string(&report)?);
+        } else {
+            print_table(&report);
+        }
+    }
+    Ok(())
+}
+
+/// A human-readable summary with the stage split.
+fn print_table(r: &BenchReport) {
+    let c = &r.counters;
+    let total = c.total_s().max(f64::MIN_POSITIVE);
+    let share = |s: f64| 100.0 * s / total;
+    println!(
+        "threads {}: {} particles, {} steps in {:.2} s: {:.1} steps/s, {:.1} M pairs/s, {:.2} neighbours/particle",
+        r.threads,
+        r.particles,
+        r.steps,
+        r.wall_s,
+        r.steps_per_s,
+        r.pairs_per_s / 1e6,
+        r.neighbours_mean
+    );
+    println!(
+        "  stages: pair loop {:.0}%, neighbour search {:.0}%, eos {:.0}%, walls {:.0}%, integration {:.0}%, checks {:.0}%",
+        share(c.pair_loop_s),
+        share(c.neighbour_search_s),
+        share(c.eos_s),
+        share(c.walls_s),
+        share(c.integration_s),
+        share(c.checks_s)
+    );
 }

@@ -1,11 +1,233 @@
-//! `wetbed run` (placeholder until its issue lands).
+//! `wetbed run`: one simulation of the dam break, from a case file and/or flags.
+
+use std::path::PathBuf;
 
 use clap::Args;
+use indicatif::{ProgressBar, ProgressStyle};
+use wetbed_solver::{
+    CaseConfig, EosKind, IntegratorKind, Progress, ProgressSink, SmoothingMode, SolverError,
+    WallKind,
+};
 
-/// Arguments of `wetbed run`.
+use crate::exit::{bad_input, blow_up};
+
+/// Arguments of `wetbed run`. Flags override the case file; both default to
+/// the paper's case (depth 0.018 m, res 4, Gruneisen, c0 = 1484 m/s).
 #[derive(Args)]
-pub struct RunArgs {}
+#[command(after_help = "Examples:
+  wetbed run --out runs/default
+  wetbed run --depth 0.038 --res 4 --eos morris --q1 0.1 --q2 0 --c0 12.1 --t-end 0.55 \\
+             --at 0.113,0.176,0.238,0.3,0.363,0.425,0.488,0.55 --out runs/d38
+  wetbed run --case runs/d38/run.json --res 6 --out runs/d38-res6")]
+pub struct RunArgs {
+    /// Case file: TOML with the flag names as keys, or a run.json (its `case`).
+    #[arg(long, value_name = "FILE")]
+    case: Option<PathBuf>,
+    /// Channel water depth d, m.
+    #[arg(long)]
+    depth: Option<f64>,
+    /// Resolution N: particle spacing d0 = depth / N.
+    #[arg(long)]
+    res: Option<u32>,
+    /// Particle spacing d0, m (overrides --res).
+    #[arg(long)]
+    dp: Option<f64>,
+    /// Equation of state.
+    #[arg(long, value_enum)]
+    eos: Option<EosArg>,
+    /// Linear artificial-viscosity coefficient q1, Eq. (13).
+    #[arg(long)]
+    q1: Option<f64>,
+    /// Quadratic artificial-viscosity coefficient q2, Eq. (13).
+    #[arg(long)]
+    q2: Option<f64>,
+    /// Smoothing length: static h0 = 1.2 d0, or dynamic by Eq. (17).
+    #[arg(long, value_enum)]
+    h: Option<SmoothingArg>,
+    /// Wall model.
+    #[arg(long, value_enum)]
+    walls: Option<WallArg>,
+    /// Wall segment length / d0 (penalty stiffness scales with it).
+    #[arg(long)]
+    wall_scale: Option<f64>,
+    /// Speed of sound c0, m/s (physical 1484; 10 sqrt(gH) = 12.1 is the usual reduced one).
+    #[arg(long)]
+    c0: Option<f64>,
+    /// Courant number of Eq. (16).
+    #[arg(long)]
+    cfl: Option<f64>,
+    /// Time integration.
+    #[arg(long, value_enum)]
+    integrator: Option<IntegratorArg>,
+    /// End time, s.
+    #[arg(long)]
+    t_end: Option<f64>,
+    /// Regular dump interval, s (0 = only t = 0, --at and t_end).
+    #[arg(long)]
+    dump_every: Option<f64>,
+    /// Extra dump times hit exactly, s, comma separated.
+    #[arg(long, value_delimiter = ',', value_name = "T1,T2,...")]
+    at: Option<Vec<f64>>,
+    /// Also write each dump as VTK PolyData (.vtp) for ParaView.
+    #[arg(long)]
+    vtk: bool,
+    /// Run directory (run.json and dumps/).
+    #[arg(long, value_name = "RUN_DIR")]
+    out: PathBuf,
+    /// No progress bar.
+    #[arg(long, short)]
+    quiet: bool,
+}
 
-pub fn execute(_args: RunArgs) -> anyhow::Result<()> {
-    anyhow::bail!("not yet: `run` is being built")
+/// `--eos` values.
+#[derive(Clone, Copy, clap::ValueEnum)]
+enum EosArg {
+    Gruneisen,
+    LinearPolynomial,
+    Morris,
+    Tait,
+}
+
+/// `--h` values.
+#[derive(Clone, Copy, clap::ValueEnum)]
+enum SmoothingArg {
+    Static,
+    Dynamic,
+}
+
+/// `--walls` values.
+#[derive(Clone, Copy, clap::ValueEnum)]
+enum WallArg {
+    Penalty,
+    Dbc,
+}
+
+/// `--integrator` values.
+#[derive(Clone, Copy, clap::ValueEnum)]
+enum IntegratorArg {
+    SymplecticEuler,
+    Leapfrog,
+}
+
+impl RunArgs {
+    /// The case: the file (or the defaults), then every flag given on top.
+    fn case(&self) -> anyhow::Result<CaseConfig> {
+        let mut case = match &self.case {
+            Some(path) => CaseConfig::from_path(path).map_err(bad_input)?,
+            None => CaseConfig::default(),
+        };
+        fn set<T: Clone>(slot: &mut T, flag: &Option<T>) {
+            if let Some(v) = flag {
+                *slot = v.clone();
+            }
+        }
+        set(&mut case.depth, &self.depth);
+        set(&mut case.res, &self.res);
+        if self.dp.is_some() {
+            case.dp = self.dp;
+        } else if self.res.is_some() {
+            // --res on the command line wins over a dp in the case file.
+            case.dp = None;
+        }
+        set(&mut case.q1, &self.q1);
+        set(&mut case.q2, &self.q2);
+        set(&mut case.wall_scale, &self.wall_scale);
+        set(&mut case.c0, &self.c0);
+        set(&mut case.cfl, &self.cfl);
+        set(&mut case.t_end, &self.t_end);
+        set(&mut case.dump_every, &self.dump_every);
+        set(&mut case.at, &self.at);
+        case.vtk |= self.vtk;
+        if let Some(e) = self.eos {
+            case.eos = match e {
+                EosArg::Gruneisen => EosKind::Gruneisen,
+                EosArg::LinearPolynomial => EosKind::LinearPolynomial,
+                EosArg::Morris => EosKind::Morris,
+                EosArg::Tait => EosKind::Tait,
+            };
+        }
+        if let Some(h) = self.h {
+            case.h = match h {
+                SmoothingArg::Static => SmoothingMode::Static,
+                SmoothingArg::Dynamic => SmoothingMode::Dynamic,
+            };
+        }
+        if let Some(w) = self.walls {
+            case.walls = match w {
+                WallArg::Penalty => WallKind::Penalty,
+                WallArg::Dbc => WallKind::Dbc,
+            };
+        }
+        if let Some(i) = self.integrator {
+            case.integrator = match i {
+                IntegratorArg::SymplecticEuler => IntegratorKind::SymplecticEuler,
+                IntegratorArg::Leapfrog => IntegratorKind::Leapfrog,
+            };
+        }
+        case.validate()
+            .map_err(|m| bad_input(format!("invalid case: {m}")))?;
+        Ok(case)
+    }
+}
+
+/// An indicatif bar over simulated time: time, steps/s and ETA.
+struct Bar(ProgressBar);
+
+impl ProgressSink for Bar {
+    fn update(&mut self, p: &Progress) {
+        // Position in microseconds of simulated time.
+        self.0.set_position((p.time * 1e6).round() as u64);
+        self.0.set_message(format!(
+            "t = {:.4} s, {} steps, {:.0} steps/s",
+            p.time, p.steps, p.steps_per_s
+        ));
+    }
+}
+
+pub fn execute(args: RunArgs) -> anyhow::Result<()> {
+    let case = args.case()?;
+    let d0 = case.d0();
+    let geometry = wetbed_solver::Geometry::dam_break(case.depth);
+    eprintln!(
+        "case: depth {} m, d0 = {:.5} m ({} fluid particles, 0 wall, 0 gate), {:?} EOS, c0 = {} m/s, t_end = {} s",
+        case.depth,
+        d0,
+        geometry.lattice(d0).len(),
+        case.eos,
+        case.c0,
+        case.t_end
+    );
+    let bar = if args.quiet {
+        ProgressBar::hidden()
+    } else {
+        ProgressBar::new((case.t_end * 1e6).round() as u64)
+    };
+    bar.set_style(
+        ProgressStyle::with_template("{bar:30} {percent:>3}% {msg} (elapsed {elapsed}, ETA {eta})")
+            .expect("static progress template"),
+    );
+    let mut sink = Bar(bar);
+    let result = wetbed_solver::run_case(&case, &args.out, &mut sink);
+    sink.0.finish_and_clear();
+    match result {
+        Ok(summary) => {
+            println!(
+                "finished: {} fluid, {} wall, {} gate particles; {} steps in {:.1} s; {} dumps in {}",
+                summary.particles.fluid,
+                summary.particles.wall,
+                summary.particles.gate,
+                summary.steps,
+                summary.wall_time_s,
+                summary.dumps.len(),
+                args.out.join("dumps").display()
+            );
+            Ok(())
+        }
+        Err(err @ SolverError::BlowUp { .. }) => Err(blow_up(format!(
+            "{err} (dumps so far kept; {} has status \"failed\")",
+            args.out.join("run.json").display()
+        ))),
+        Err(err @ (SolverError::Unsupported(_) | SolverError::Case { .. })) => Err(bad_input(err)),
+        Err(err) => Err(anyhow::Error::new(err)),
+    }
 }

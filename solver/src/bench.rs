@@ -1,0 +1,109 @@
+//! The solver benchmark: the res-10 case for a fixed number of steps.
+
+use std::time::Instant;
+
+use serde::Serialize;
+
+use crate::config::CaseConfig;
+use crate::counters::Counters;
+use crate::error::SolverError;
+use crate::geometry::Geometry;
+use crate::simulation::Simulation;
+
+/// What to measure.
+#[derive(Debug, Clone)]
+pub struct BenchConfig {
+    /// The case (default: depth 0.018 m, res 10, the paper's Gruneisen with c0 = 1484).
+    pub case: CaseConfig,
+    /// Steps not timed (first sort, caches).
+    pub warmup_steps: u64,
+    /// Steps timed.
+    pub steps: u64,
+    /// Rayon threads.
+    pub threads: usize,
+}
+
+impl Default for BenchConfig {
+    fn default() -> Self {
+        BenchConfig {
+            case: CaseConfig {
+                res: 10,
+                ..CaseConfig::default()
+            },
+            warmup_steps: 5,
+            steps: 200,
+            threads: 1,
+        }
+    }
+}
+
+/// The figures of one benchmark run.
+#[derive(Debug, Clone, Serialize)]
+pub struct BenchReport {
+    /// Rayon threads used.
+    pub threads: usize,
+    /// Particles.
+    pub particles: usize,
+    /// Steps timed.
+    pub steps: u64,
+    /// Wall time of the timed steps, s.
+    pub wall_s: f64,
+    /// Steps per second.
+    pub steps_per_s: f64,
+    /// Ordered pair evaluations (i, j) with r_ij < 2h per second (each
+    /// pair is evaluated from both sides, so it counts twice).
+    pub pairs_per_s: f64,
+    /// Mean neighbours per particle (ordered pairs / particles / evaluations).
+    pub neighbours_mean: f64,
+    /// Stage timers and counts of the timed steps.
+    pub counters: Counters,
+}
+
+/// Runs the benchmark on its own rayon pool of `threads` threads.
+pub fn bench(config: &BenchConfig) -> Result<BenchReport, SolverError> {
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(config.threads)
+        .build()
+        .map_err(|e| {
+            SolverError::Unsupported(format!("cannot start {} threads: {e}", config.threads))
+        })?;
+    pool.install(|| {
+        let mut sim = Simulation::new(&config.case, &Geometry::dam_break(config.case.depth))?;
+        for _ in 0..config.warmup_steps {
+            sim.step(f64::INFINITY)?;
+        }
+        let before = *sim.counters();
+        let start = Instant::now();
+        for _ in 0..config.steps {
+            sim.step(f64::INFINITY)?;
+        }
+        let wall_s = start.elapsed().as_secs_f64();
+        let counters = difference(sim.counters(), &before);
+        let particles = sim.particles().len();
+        Ok(BenchReport {
+            threads: config.threads,
+            particles,
+            steps: config.steps,
+            wall_s,
+            steps_per_s: config.steps as f64 / wall_s,
+            pairs_per_s: counters.pairs as f64 / wall_s,
+            neighbours_mean: counters.pairs as f64 / counters.particle_evaluations.max(1) as f64,
+            counters,
+        })
+    })
+}
+
+/// Counters accumulated between two snapshots.
+fn difference(after: &Counters, before: &Counters) -> Counters {
+    Counters {
+        neighbour_search_s: after.neighbour_search_s - before.neighbour_search_s,
+        eos_s: after.eos_s - before.eos_s,
+        pair_loop_s: after.pair_loop_s - before.pair_loop_s,
+        walls_s: after.walls_s - before.walls_s,
+        integration_s: after.integration_s - before.integration_s,
+        checks_s: after.checks_s - before.checks_s,
+        evaluations: after.evaluations - before.evaluations,
+        pairs: after.pairs - before.pairs,
+        particle_evaluations: after.particle_evaluations - before.particle_evaluations,
+    }
+}

@@ -1,0 +1,361 @@
+//! The case: every parameter of one simulation (ARCHITECTURE.md contract 1).
+//!
+//! Field names equal the `wetbed run` flag names (`-` turned into `_`), enum
+//! values are kebab-case, every field has a default, unknown keys are an
+//! error. A case is read from a TOML file or from the `case` key of a
+//! `run.json`, so a finished run can be repeated from its manifest alone.
+
+use std::path::Path;
+
+use serde::{Deserialize, Serialize};
+
+use crate::error::SolverError;
+
+/// Equation of state (SPEC section 3).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum EosKind {
+    /// Gruneisen, Eq. (8)-(9), Table 1 (the paper's default).
+    Gruneisen,
+    /// Linear polynomial, Eq. (10)-(11).
+    LinearPolynomial,
+    /// Morris, Eq. (12).
+    Morris,
+    /// Tait (Monaghan 1994), beyond the paper.
+    Tait,
+}
+
+/// Smoothing-length mode (SPEC section 2).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum SmoothingMode {
+    /// h = h0 for every particle and all time.
+    Static,
+    /// h evolves by Eq. (17), clamped to [0.5 h0, 1.5 h0].
+    Dynamic,
+}
+
+/// Wall model (SPEC section 4).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum WallKind {
+    /// Penalty node-to-surface contact on rigid segments (the paper's).
+    Penalty,
+    /// Dynamic boundary particles (Crespo et al. 2007), issue 6.
+    Dbc,
+}
+
+/// Time integration scheme (SPEC section 2).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum IntegratorKind {
+    /// First order, the paper's: v, rho, h from the rates at step n, then x from the new v.
+    SymplecticEuler,
+    /// Second order kick-drift-kick leap-frog.
+    Leapfrog,
+}
+
+/// Pressure term of the momentum equation.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum MomentumForm {
+    /// (P_i + P_j) / (rho_i rho_j), Eq. (15) as printed.
+    Paper,
+    /// P_i / rho_i^2 + P_j / rho_j^2, the common symmetric alternative.
+    SquaredDensity,
+}
+
+/// The factor in front of Eq. (17).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum SmoothingFactor {
+    /// 1/dim = 1/2 in 2D, from h ~ (m/rho)^(1/dim) (SPEC's default).
+    InverseDim,
+    /// 1/3, as the paper prints (LS-DYNA's 3D value).
+    Printed,
+}
+
+/// Every parameter of one simulation. See the crate-level table in
+/// ARCHITECTURE.md (contract 1) for the meaning of each field.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct CaseConfig {
+    /// Channel water depth d, m.
+    pub depth: f64,
+    /// Resolution N: d0 = depth / N (ignored when `dp` is set).
+    pub res: u32,
+    /// Particle spacing d0, m (overrides `res`).
+    pub dp: Option<f64>,
+    /// Equation of state.
+    pub eos: EosKind,
+    /// Linear coefficient of the Monaghan viscosity, Eq. (13).
+    pub q1: f64,
+    /// Quadratic coefficient of the Monaghan viscosity, Eq. (13).
+    pub q2: f64,
+    /// Smoothing-length mode.
+    pub h: SmoothingMode,
+    /// Wall model.
+    pub walls: WallKind,
+    /// Wall segment length / d0.
+    pub wall_scale: f64,
+    /// Speed of sound c0, m/s.
+    pub c0: f64,
+    /// Courant number C_CFL of Eq. (16).
+    pub cfl: f64,
+    /// Time integration scheme.
+    pub integrator: IntegratorKind,
+    /// End time, s.
+    pub t_end: f64,
+    /// Regular dump interval, s; 0 turns regular dumps off (t = 0, `at` and
+    /// `t_end` are still dumped).
+    pub dump_every: f64,
+    /// Extra exact dump times, s.
+    pub at: Vec<f64>,
+    /// Also write each dump as VTK PolyData (.vtp).
+    pub vtk: bool,
+    /// Pressure term of the momentum equation (Eq. (15) or the squared-density form).
+    pub momentum: MomentumForm,
+    /// Factor of Eq. (17): 1/dim (default) or the printed 1/3.
+    pub h_factor: SmoothingFactor,
+    /// Gruneisen initial internal energy per unit initial volume E0, Pa (J/m^3).
+    /// Table 1 prints 3.072e5 "J/kg"; LS-DYNA's E0 is per unit volume, and
+    /// the SPEC reads it so (about 34 kPa of background pressure at rest).
+    pub e0: f64,
+    /// Blow-up bound on |rho/rho0 - 1|.
+    pub density_bound: f64,
+}
+
+impl Default for CaseConfig {
+    fn default() -> Self {
+        CaseConfig {
+            depth: 0.018,
+            res: 4,
+            dp: None,
+            eos: EosKind::Gruneisen,
+            q1: 0.1,
+            q2: 0.0,
+            h: SmoothingMode::Static,
+            walls: WallKind::Penalty,
+            wall_scale: 1.0,
+            c0: 1484.0,
+            cfl: 0.3,
+            integrator: IntegratorKind::SymplecticEuler,
+            t_end: 0.488,
+            dump_every: 0.05,
+            at: Vec::new(),
+            vtk: false,
+            momentum: MomentumForm::Paper,
+            h_factor: SmoothingFactor::InverseDim,
+            e0: crate::eos::gruneisen::TABLE1_E0,
+            density_bound: 0.3,
+        }
+    }
+}
+
+/// The part of a run.json a case is taken from: only its `case` key.
+#[derive(Deserialize)]
+struct RunJsonCase {
+    case: CaseConfig,
+}
+
+impl CaseConfig {
+    /// Reads a case from a TOML case file, or from the `case` key of a
+    /// `run.json` (any file ending in `.json`). Errors name the file and the
+    /// line and column of the offending key or value.
+    pub fn from_path(path: &Path) -> Result<CaseConfig, SolverError> {
+        let text = std::fs::read_to_string(path).map_err(|e| SolverError::Case {
+            path: path.display().to_string(),
+            message: format!("cannot read it: {e}"),
+        })?;
+        let is_json = path
+            .extension()
+            .is_some_and(|e| e.eq_ignore_ascii_case("json"));
+        let parsed = if is_json {
+            serde_json::from_str::<RunJsonCase>(&text)
+                .map(|r| r.case)
+                .map_err(|e| format!("line {}, column {}: {e}", e.line(), e.column()))
+        } else {
+            toml::from_str::<CaseConfig>(&text).map_err(|e| describe_toml_error(&text, &e))
+        };
+        let case = parsed.map_err(|message| SolverError::Case {
+            path: path.display().to_string(),
+            message,
+        })?;
+        case.validate().map_err(|message| SolverError::Case {
+            path: path.display().to_string(),
+            message,
+        })?;
+        Ok(case)
+    }
+
+    /// Particle spacing d0, m: `dp` when set, else depth / res.
+    pub fn d0(&self) -> f64 {
+        self.dp.unwrap_or(self.depth / f64::from(self.res))
+    }
+
+    /// Checks ranges; the message names the field and what was expected.
+    pub fn validate(&self) -> Result<(), String> {
+        fn positive(name: &str, v: f64) -> Result<(), String> {
+            if v.is_finite() && v > 0.0 {
+                Ok(())
+            } else {
+                Err(format!("`{name}` must be a positive number, got {v}"))
+            }
+        }
+        positive("depth", self.depth)?;
+        if self.depth >= crate::constants::TANK_DEPTH {
+            return Err(format!(
+                "`depth` must be below the tank depth {} m, got {}",
+                crate::constants::TANK_DEPTH,
+                self.depth
+            ));
+        }
+        if self.res == 0 {
+            return Err("`res` must be at least 1".into());
+        }
+        if let Some(dp) = self.dp {
+            positive("dp", dp)?;
+        }
+        let d0 = self.d0();
+        if d0 > self.depth {
+            return Err(format!(
+                "the particle spacing {d0} m is larger than the channel depth {} m",
+                self.depth
+            ));
+        }
+        if d0 < 1e-4 {
+            return Err(format!(
+                "the particle spacing {d0} m is below 0.1 mm (millions of particles)"
+            ));
+        }
+        if !(self.q1 >= 0.0 && self.q2 >= 0.0 && self.q1.is_finite() && self.q2.is_finite()) {
+            return Err(format!(
+                "`q1` and `q2` must be non-negative, got {} and {}",
+                self.q1, self.q2
+            ));
+        }
+        positive("wall_scale", self.wall_scale)?;
+        positive("c0", self.c0)?;
+        positive("cfl", self.cfl)?;
+        if self.cfl > 1.0 {
+            return Err(format!("`cfl` must be at most 1, got {}", self.cfl));
+        }
+        positive("t_end", self.t_end)?;
+        if !(self.dump_every >= 0.0 && self.dump_every.is_finite()) {
+            return Err(format!(
+                "`dump_every` must be >= 0 (0 = off), got {}",
+                self.dump_every
+            ));
+        }
+        if let Some(t) = self
+            .at
+            .iter()
+            .find(|t| !(t.is_finite() && **t >= 0.0 && **t <= self.t_end))
+        {
+            return Err(format!(
+                "dump time {t} in `at` is outside [0, t_end = {}]",
+                self.t_end
+            ));
+        }
+        if !self.e0.is_finite() {
+            return Err(format!("`e0` must be finite, got {}", self.e0));
+        }
+        positive("density_bound", self.density_bound)?;
+        Ok(())
+    }
+}
+
+/// "line L, column C: message" for a TOML error (the span is a byte range).
+fn describe_toml_error(text: &str, err: &toml::de::Error) -> String {
+    match err.span() {
+        Some(span) => {
+            let (line, column) = line_column(text, span.start);
+            format!("line {line}, column {column}: {}", err.message())
+        }
+        None => err.message().to_string(),
+    }
+}
+
+/// 1-based line and column of a byte offset.
+fn line_column(text: &str, offset: usize) -> (usize, usize) {
+    let before = &text[..offset.min(text.len())];
+    let line = before.matches('\n').count() + 1;
+    let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+    (line, column)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn toml_error_names_line_and_column() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("case.toml");
+        std::fs::write(&path, "depth = 0.038\nres = 4\nq3 = 1.0\n").unwrap();
+        let err = CaseConfig::from_path(&path).unwrap_err().to_string();
+        assert!(err.contains("case.toml"), "{err}");
+        assert!(err.contains("line 3, column 1"), "{err}");
+        assert!(err.contains("q3"), "{err}");
+    }
+
+    #[test]
+    fn toml_bad_enum_value_is_explained() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("case.toml");
+        std::fs::write(&path, "eos = \"ideal-gas\"\n").unwrap();
+        let err = CaseConfig::from_path(&path).unwrap_err().to_string();
+        assert!(err.contains("line 1, column 7"), "{err}");
+        assert!(err.contains("morris"), "{err}");
+    }
+
+    #[test]
+    fn run_json_case_key_is_read() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("run.json");
+        let case = CaseConfig {
+            depth: 0.038,
+            eos: EosKind::Morris,
+            at: vec![0.113, 0.3],
+            ..CaseConfig::default()
+        };
+        let json = serde_json::json!({"format_version": 1, "case": case, "status": "finished"});
+        std::fs::write(&path, serde_json::to_string_pretty(&json).unwrap()).unwrap();
+        assert_eq!(CaseConfig::from_path(&path).unwrap(), case);
+    }
+
+    #[test]
+    fn run_json_error_has_line_and_column() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("run.json");
+        std::fs::write(&path, "{\n  \"case\": {\n    \"res\": -4\n  }\n}\n").unwrap();
+        let err = CaseConfig::from_path(&path).unwrap_err().to_string();
+        assert!(err.contains("line 3"), "{err}");
+    }
+
+    #[test]
+    fn out_of_range_values_are_rejected() {
+        let bad = CaseConfig {
+            at: vec![0.6],
+            t_end: 0.55,
+            ..CaseConfig::default()
+        };
+        assert!(bad.validate().unwrap_err().contains("at"));
+        let bad = CaseConfig {
+            res: 0,
+            ..CaseConfig::default()
+        };
+        assert!(bad.validate().unwrap_err().contains("res"));
+    }
+
+    #[test]
+    fn d0_follows_res_or_dp() {
+        let case = CaseConfig::default();
+        assert_eq!(case.d0(), 0.018 / 4.0);
+        let case = CaseConfig {
+            dp: Some(0.002),
+            ..CaseConfig::default()
+        };
+        assert_eq!(case.d0(), 0.002);
+    }
+}

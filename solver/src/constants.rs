@@ -1,0 +1,30 @@
+//! Physical and geometric constants of the case (SPEC section 1), SI units.
+
+/// Reference density of water rho0, kg/m^3.
+pub const RHO0: f64 = 1000.0;
+/// Gravitational acceleration g, m/s^2 (acting in -y).
+pub const GRAVITY: f64 = 9.81;
+/// Number of space dimensions.
+pub const DIM: usize = 2;
+
+/// Tank length L_TL, m: the gate stands at x = TANK_LENGTH.
+pub const TANK_LENGTH: f64 = 0.38;
+/// Tank water depth L_TD = H, m.
+pub const TANK_DEPTH: f64 = 0.15;
+/// Channel length L_CL behind the gate, m (shortened from the experiment's 9.55 m).
+pub const CHANNEL_LENGTH: f64 = 1.62;
+/// Domain length, m: the end wall stands at x = DOMAIN_LENGTH.
+pub const DOMAIN_LENGTH: f64 = TANK_LENGTH + CHANNEL_LENGTH;
+/// Height of the side walls and of the gate's upper edge, m.
+pub const WALL_HEIGHT: f64 = 0.30;
+/// Gate lifting speed, m/s (its lower edge is at y = GATE_SPEED t).
+pub const GATE_SPEED: f64 = 1.5;
+/// A particle above this height has left the domain, m (splashes stay far below).
+pub const DOMAIN_TOP: f64 = 1.0;
+
+/// Initial smoothing length over particle spacing, h0 = 1.2 d0 (paper section 2.1).
+pub const H0_OVER_D0: f64 = 1.2;
+/// Clamp of the dynamic smoothing length, in units of h0: [H_MIN, H_MAX] (paper section 2.1).
+pub const H_MIN: f64 = 0.5;
+/// Upper clamp of the dynamic smoothing length, in units of h0.
+pub const H_MAX: f64 = 1.5;

@@ -1,0 +1,133 @@
+//! The cubic B-spline kernel, Eq. (4)-(5), normalised in 2D.
+
+use super::Kernel;
+use std::f64::consts::PI;
+
+/// Normalisation of the 2D cubic spline, C_2D = 10 / (7 pi).
+///
+/// Misprint fix (SPEC section 2): the paper prints C_2D = 45/(14 pi), which
+/// with theta of Eq. (5) does not integrate to 1; 10/(7 pi) does (the test
+/// `integrates_to_one_over_the_plane` proves it). The 1D and 3D constants
+/// that normalise are 2/3 and 1/pi.
+pub const C_2D: f64 = 10.0 / (7.0 * PI);
+
+/// Cubic B-spline, Eq. (4)-(5): W = C_2D / h^2 theta(r/h), support 2h.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct CubicSpline;
+
+/// theta(R) of Eq. (5) without the constant C.
+#[inline(always)]
+fn theta(q: f64) -> f64 {
+    if q < 1.0 {
+        1.0 - 1.5 * q * q + 0.75 * q * q * q
+    } else if q < 2.0 {
+        let t = 2.0 - q;
+        0.25 * t * t * t
+    } else {
+        0.0
+    }
+}
+
+/// theta'(R) / R, finite at R = 0 (it tends to -3).
+#[inline(always)]
+fn theta_prime_over_q(q: f64) -> f64 {
+    if q < 1.0 {
+        -3.0 + 2.25 * q
+    } else if q < 2.0 {
+        let t = 2.0 - q;
+        -0.75 * t * t / q
+    } else {
+        0.0
+    }
+}
+
+impl Kernel for CubicSpline {
+    fn support_factor(&self) -> f64 {
+        2.0
+    }
+
+    /// W(r, h) = C_2D / h^2 theta(r/h), Eq. (4)-(5); 1/m^2.
+    #[inline(always)]
+    fn value(&self, r: f64, h: f64) -> f64 {
+        C_2D / (h * h) * theta(r / h)
+    }
+
+    /// dW/dr = C_2D / h^3 theta'(r/h), the A_ij of Eq. (3); 1/m^3.
+    #[inline(always)]
+    fn derivative(&self, r: f64, h: f64) -> f64 {
+        let q = r / h;
+        C_2D / (h * h * h) * theta_prime_over_q(q) * q
+    }
+
+    /// (dW/dr)/r = C_2D / h^4 theta'(q)/q; 1/m^4.
+    #[inline(always)]
+    fn gradient_factor(&self, r: f64, h: f64) -> f64 {
+        let h2 = h * h;
+        C_2D / (h2 * h2) * theta_prime_over_q(r / h)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Integral of W over the plane: 2 pi int_0^{2h} W(r) r dr, by composite
+    /// Simpson with 20,000 intervals split at the knot r = h (W is piecewise
+    /// cubic, so Simpson is exact up to round-off on each piece).
+    #[test]
+    fn integrates_to_one_over_the_plane() {
+        let k = CubicSpline;
+        for h in [0.0054, 1.0, 3.7] {
+            let simpson = |a: f64, b: f64, n: usize| {
+                let dr = (b - a) / n as f64;
+                let f = |r: f64| 2.0 * PI * r * k.value(r, h);
+                let mut s = f(a) + f(b);
+                for i in 1..n {
+                    s += f(a + i as f64 * dr) * if i % 2 == 1 { 4.0 } else { 2.0 };
+                }
+                s * dr / 3.0
+            };
+            let total = simpson(0.0, h, 10_000) + simpson(h, 2.0 * h, 10_000);
+            assert!((total - 1.0).abs() < 1e-6, "h = {h}: integral {total}");
+        }
+    }
+
+    /// The printed constant 45/(14 pi) integrates to 45/(14 pi) / (10/(7 pi)) = 2.25.
+    #[test]
+    fn printed_constant_would_not_normalise() {
+        let printed = 45.0 / (14.0 * PI);
+        assert!((printed / C_2D - 2.25).abs() < 1e-12);
+    }
+
+    /// dW/dr against the central difference (W(r+e) - W(r-e)) / (2e), and the
+    /// gradient factor times r against dW/dr, on both pieces and near 0.
+    #[test]
+    fn gradient_is_the_derivative() {
+        let k = CubicSpline;
+        let h = 0.0054;
+        for q in [0.05, 0.3, 0.9, 1.2, 1.7, 1.99] {
+            let r = q * h;
+            let e = 1e-6 * h;
+            let fd = (k.value(r + e, h) - k.value(r - e, h)) / (2.0 * e);
+            let exact = k.derivative(r, h);
+            assert!(
+                (fd - exact).abs() <= 1e-6 * exact.abs().max(1.0),
+                "q = {q}: {fd} vs {exact}"
+            );
+            assert!((k.gradient_factor(r, h) * r - exact).abs() <= 1e-9 * exact.abs());
+            let g = k.gradient(0.6 * r, 0.8 * r, h);
+            assert!((g[0] - 0.6 * exact).abs() <= 1e-9 * exact.abs());
+            assert!((g[1] - 0.8 * exact).abs() <= 1e-9 * exact.abs());
+        }
+        assert_eq!(k.value(2.0 * h, h), 0.0);
+        assert_eq!(k.gradient_factor(2.0 * h, h), 0.0);
+    }
+
+    /// W(0, h) = C_2D / h^2 (theta(0) = 1); at h = 1: 10/(7 pi) = 0.454728...
+    #[test]
+    fn centre_value_by_hand() {
+        assert!((CubicSpline.value(0.0, 1.0) - 0.454_728_408_833_987).abs() < 1e-14);
+        // theta(1) = 1 - 1.5 + 0.75 = 0.25, so W(h, h) = C_2D / (4 h^2).
+        assert!((CubicSpline.value(2.0, 2.0) - C_2D / 16.0).abs() < 1e-15);
+    }
+}

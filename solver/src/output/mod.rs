@@ -1,0 +1,86 @@
+//! Output: the Parquet dumps, the VTK files and run.json, all written atomically.
+
+pub mod dump;
+pub mod manifest;
+pub mod vtk;
+
+use std::fs::File;
+use std::io::{BufWriter, Write};
+use std::path::Path;
+
+use crate::error::SolverError;
+
+/// Writes `path` atomically: `write` fills a temporary file in the same
+/// directory, which is then renamed over `path`, so readers (and a killed
+/// run) only ever see whole files.
+pub fn write_atomically(
+    path: &Path,
+    write: impl FnOnce(&mut BufWriter<File>) -> Result<(), String>,
+) -> Result<(), SolverError> {
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let tmp = path.with_file_name(format!(".{name}.tmp"));
+    let result = (|| {
+        let file = File::create(&tmp).map_err(|e| e.to_string())?;
+        let mut out = BufWriter::new(file);
+        write(&mut out)?;
+        out.flush().map_err(|e| e.to_string())?;
+        std::fs::rename(&tmp, path).map_err(|e| e.to_string())
+    })();
+    result.map_err(|e| {
+        let _ = std::fs::remove_file(&tmp);
+        SolverError::output(path, e)
+    })
+}
+
+/// The particle fields of a dump, in id order (one row per particle).
+#[derive(Debug, Clone, Default)]
+pub struct Snapshot {
+    /// Particle id.
+    pub id: Vec<u32>,
+    /// Kind: 0 fluid, 1 wall, 2 gate.
+    pub kind: Vec<u8>,
+    /// Position x, m.
+    pub x: Vec<f64>,
+    /// Position y, m.
+    pub y: Vec<f64>,
+    /// Velocity x, m/s.
+    pub vx: Vec<f64>,
+    /// Velocity y, m/s.
+    pub vy: Vec<f64>,
+    /// Density, kg/m^3.
+    pub rho: Vec<f64>,
+    /// Pressure, Pa.
+    pub p: Vec<f64>,
+    /// Smoothing length, m.
+    pub h: Vec<f64>,
+    /// Mass per unit depth, kg/m.
+    pub m: Vec<f64>,
+}
+
+impl Snapshot {
+    /// The state of a simulation, sorted back into id order.
+    pub fn of(sim: &crate::simulation::Simulation) -> Snapshot {
+        let p = sim.particles();
+        let n = p.len();
+        let mut at = vec![0usize; n];
+        for (k, &id) in p.id.iter().enumerate() {
+            at[id as usize] = k;
+        }
+        let col = |v: &[f64]| at.iter().map(|&k| v[k]).collect::<Vec<f64>>();
+        Snapshot {
+            id: (0..n as u32).collect(),
+            kind: at.iter().map(|&k| p.kind[k]).collect(),
+            x: col(&p.x),
+            y: col(&p.y),
+            vx: col(&p.vx),
+            vy: col(&p.vy),
+            rho: col(&p.rho),
+            p: at.iter().map(|&k| sim.pressure(k)).collect(),
+            h: col(&p.h),
+            m: col(&p.m),
+        }
+    }
+}

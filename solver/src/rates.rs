@@ -1,0 +1,214 @@
+//! The pair loop: ONE walk over all neighbour pairs ([`pair_sums`]), run
+//! with one of two interactions: [`Continuity`] (Eq. (1) and the velocity
+//! divergence of Eq. (17)) and [`Momentum`] (Eq. (15) with the viscosity of
+//! Eq. (13)-(14)). They are two passes because the integrators advance the
+//! density before the velocity (see `integrator`): the forces of a step use
+//! the pressure of the new density, which makes the density-velocity
+//! (acoustic) coupling symplectic. Updating both from one pass is forward
+//! Euler on that coupling and grows without strong viscosity (measured: the
+//! d = 38 mm case with q1 = 0.1 blew up at 0.027 s).
+//!
+//! Determinism: each particle gathers over its neighbours, visiting the 3
+//! rows of cells of [`CellGrid::neighbour_rows`] in order and the particles
+//! of each row in their sorted order. Every sum of particle i is therefore
+//! formed in one fixed order that depends only on the particle state, and
+//! writes go only to i's own slot: the results are bit-identical for any
+//! number of threads and any rayon work split. (The price: each pair is
+//! evaluated from both sides, i.e. twice.)
+
+use rayon::prelude::*;
+
+use crate::kernel::Kernel;
+use crate::neighbours::CellGrid;
+use crate::viscosity::monaghan_viscosity;
+
+/// What the pair loop reads of each particle, packed so that a neighbour's
+/// data is one contiguous record (cache friendly in the inner loop).
+#[derive(Debug, Clone, Copy, Default)]
+pub struct PairData {
+    /// Position, m.
+    pub x: f64,
+    /// Position, m.
+    pub y: f64,
+    /// Velocity, m/s.
+    pub vx: f64,
+    /// Velocity, m/s.
+    pub vy: f64,
+    /// Smoothing length, m.
+    pub h: f64,
+    /// Mass, kg/m.
+    pub m: f64,
+    /// Volume m/rho, m^2.
+    pub vol: f64,
+    /// Density, kg/m^3.
+    pub rho: f64,
+    /// Sound speed, m/s.
+    pub c: f64,
+    /// Pressure term factors: the pressure part of Eq. (15) for the pair is
+    /// `alpha_i beta_j + gamma_i delta_j` (see [`PressureSplit`]).
+    pub alpha: f64,
+    /// See `alpha`.
+    pub beta: f64,
+    /// See `alpha`.
+    pub gamma: f64,
+    /// See `alpha`.
+    pub delta: f64,
+}
+
+/// How the pressure term of Eq. (15) splits into per-particle factors, so
+/// that one pair loop serves both momentum forms.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum PressureSplit {
+    /// (P_i + P_j)/(rho_i rho_j) = (P_i/rho_i)(1/rho_j) + (1/rho_i)(P_j/rho_j).
+    Paper,
+    /// P_i/rho_i^2 + P_j/rho_j^2 = (P_i/rho_i^2)(1) + (1)(P_j/rho_j^2).
+    SquaredDensity,
+}
+
+impl PressureSplit {
+    /// (alpha, beta, gamma, delta) of a particle with pressure p and density rho.
+    #[inline]
+    pub fn factors(self, p: f64, rho: f64) -> [f64; 4] {
+        let inv = 1.0 / rho;
+        match self {
+            PressureSplit::Paper => [p * inv, inv, inv, p * inv],
+            PressureSplit::SquaredDensity => [p * inv * inv, 1.0, 1.0, p * inv * inv],
+        }
+    }
+}
+
+/// The geometry of one pair (i, j) within the support.
+#[derive(Debug, Clone, Copy)]
+pub struct Pair {
+    /// x_i - x_j, m.
+    pub dx: f64,
+    /// y_i - y_j, m.
+    pub dy: f64,
+    /// |x_ij|^2, m^2.
+    pub r2: f64,
+    /// hbar_ij, m.
+    pub h: f64,
+    /// grad_i W_ij / x_ij, 1/m^4.
+    pub f: f64,
+}
+
+/// What one pass of the pair loop adds up for each pair: the loop (cell
+/// walk, cut-off, kernel gradient) is written once in [`pair_sums`]; an
+/// interaction only says what a pair contributes.
+pub trait PairInteraction: Sync {
+    /// The per-particle sums.
+    type Sum: Default + Copy + Send;
+    /// Adds pair (i, j) to i's sum: `me` is i, `o` is j.
+    fn add(&self, me: &PairData, o: &PairData, pair: &Pair, sum: &mut Self::Sum);
+}
+
+/// Continuity, Eq. (1), and the velocity divergence of Eq. (17).
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Continuity;
+
+/// The sums of [`Continuity`] for one particle.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct DivergenceSums {
+    /// sum_j (m_j/rho_j) v_ij . grad_i W_ij, 1/s (times rho_i: drho_i/dt of Eq. (1)).
+    pub vol_div: f64,
+    /// sum_j m_j v_ij . grad_i W_ij, kg/(m^2 s) (times -1/rho_i: div v_i of Eq. (17)).
+    pub mass_div: f64,
+}
+
+impl PairInteraction for Continuity {
+    type Sum = DivergenceSums;
+    #[inline(always)]
+    fn add(&self, me: &PairData, o: &PairData, pair: &Pair, s: &mut DivergenceSums) {
+        let v_grad = ((me.vx - o.vx) * pair.dx + (me.vy - o.vy) * pair.dy) * pair.f;
+        s.vol_div += o.vol * v_grad;
+        s.mass_div += o.m * v_grad;
+    }
+}
+
+/// Momentum, Eq. (15), with the Monaghan viscosity of Eq. (13)-(14).
+#[derive(Debug, Clone, Copy)]
+pub struct Momentum {
+    /// Linear viscosity coefficient q1.
+    pub q1: f64,
+    /// Quadratic viscosity coefficient q2.
+    pub q2: f64,
+}
+
+/// The sums of [`Momentum`] for one particle.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct ForceSums {
+    /// Acceleration from pressure and viscosity (Eq. (15) without gravity), m/s^2.
+    pub ax: f64,
+    /// See `ax`.
+    pub ay: f64,
+    /// Ordered pairs (i, j) with r_ij < 2 hbar evaluated for i.
+    pub pairs: u32,
+}
+
+impl PairInteraction for Momentum {
+    type Sum = ForceSums;
+    #[inline(always)]
+    fn add(&self, me: &PairData, o: &PairData, pair: &Pair, s: &mut ForceSums) {
+        let Pair { dx, dy, r2, h, f } = *pair;
+        let vr = (me.vx - o.vx) * dx + (me.vy - o.vy) * dy;
+        let pi = monaghan_viscosity(
+            self.q1,
+            self.q2,
+            vr,
+            r2,
+            h,
+            0.5 * (me.c + o.c),
+            0.5 * (me.rho + o.rho),
+        );
+        let pressure = me.alpha * o.beta + me.gamma * o.delta;
+        let coef = o.m * (pressure + pi) * f;
+        s.ax -= coef * dx;
+        s.ay -= coef * dy;
+        s.pairs += 1;
+    }
+}
+
+/// Runs one pass of the pair loop over all particles (in parallel on the
+/// current rayon pool) and writes each particle's sum into `out`.
+pub fn pair_sums<K: Kernel, I: PairInteraction>(
+    kernel: &K,
+    grid: &CellGrid,
+    data: &[PairData],
+    interaction: &I,
+    out: &mut [I::Sum],
+) {
+    out.par_iter_mut()
+        .enumerate()
+        .with_min_len(256)
+        .for_each(|(i, s)| *s = gather(kernel, grid, data, interaction, i));
+}
+
+/// The sum of particle i over its neighbours: the body of the pair loop.
+#[inline]
+fn gather<K: Kernel, I: PairInteraction>(
+    kernel: &K,
+    grid: &CellGrid,
+    data: &[PairData],
+    interaction: &I,
+    i: usize,
+) -> I::Sum {
+    let me = &data[i];
+    let support = kernel.support_factor();
+    let mut s = I::Sum::default();
+    for row in grid.neighbour_rows(i) {
+        let start = row.start;
+        for (k, o) in data[row].iter().enumerate() {
+            let dx = me.x - o.x;
+            let dy = me.y - o.y;
+            let r2 = dx * dx + dy * dy;
+            let h = 0.5 * (me.h + o.h);
+            let reach = support * h;
+            if r2 >= reach * reach || start + k == i {
+                continue;
+            }
+            let f = kernel.gradient_factor(r2.sqrt(), h);
+            interaction.add(me, o, &Pair { dx, dy, r2, h, f }, &mut s);
+        }
+    }
+    s
+}

@@ -1,0 +1,214 @@
+//! `run_case`: a case from t = 0 to t_end, with its dumps and run.json.
+
+use std::path::Path;
+use std::time::Instant;
+
+use crate::config::CaseConfig;
+use crate::error::SolverError;
+use crate::geometry::Geometry;
+use crate::output::Snapshot;
+use crate::output::dump::write_parquet;
+use crate::output::manifest::{DumpEntry, FORMAT_VERSION, ParticleCounts, RunManifest, RunStatus};
+use crate::output::vtk::write_vtp;
+use crate::particles::kind;
+use crate::simulation::Simulation;
+
+/// Where a run is, for a progress display.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Progress {
+    /// Simulated time, s.
+    pub time: f64,
+    /// End time, s.
+    pub t_end: f64,
+    /// Steps taken.
+    pub steps: u64,
+    /// Mean steps per wall-clock second so far.
+    pub steps_per_s: f64,
+    /// Wall-clock time so far, s.
+    pub wall_time_s: f64,
+}
+
+/// Receives progress about ten times a second and after every dump.
+pub trait ProgressSink {
+    /// Called with the current progress.
+    fn update(&mut self, progress: &Progress);
+}
+
+/// A sink that ignores progress.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct NoProgress;
+
+impl ProgressSink for NoProgress {
+    fn update(&mut self, _progress: &Progress) {}
+}
+
+/// What a finished run reports.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RunSummary {
+    /// Particle counts.
+    pub particles: ParticleCounts,
+    /// Steps taken.
+    pub steps: u64,
+    /// Wall-clock time, s.
+    pub wall_time_s: f64,
+    /// The dumps written, with their exact times.
+    pub dumps: Vec<DumpEntry>,
+}
+
+/// Interval between progress updates, s of wall time.
+const PROGRESS_INTERVAL_S: f64 = 0.1;
+
+/// Runs the dam-break case of `case` and writes `out_dir/run.json` and
+/// `out_dir/dumps/<index:05>.parquet` (and `.vtp` when `case.vtk`). The run
+/// starts from scratch (no resume). run.json is rewritten atomically after
+/// every dump; on a blow-up it is left with status `failed` and the
+/// failure, the dumps written so far are kept, and the error is returned.
+pub fn run_case(
+    case: &CaseConfig,
+    out_dir: &Path,
+    progress: &mut dyn ProgressSink,
+) -> Result<RunSummary, SolverError> {
+    case.validate().map_err(SolverError::Unsupported)?;
+    let mut sim = Simulation::new(case, &Geometry::dam_break(case.depth))?;
+    let dump_dir = out_dir.join("dumps");
+    std::fs::create_dir_all(&dump_dir).map_err(|e| SolverError::output(&dump_dir, e))?;
+
+    let p = sim.particles();
+    let mut manifest = RunManifest {
+        format_version: FORMAT_VERSION,
+        wetbed_version: env!("CARGO_PKG_VERSION").to_string(),
+        case: case.clone(),
+        d0: sim.d0(),
+        h0: sim.h0(),
+        particles: ParticleCounts {
+            fluid: p.count(kind::FLUID),
+            wall: p.count(kind::WALL),
+            gate: p.count(kind::GATE),
+        },
+        walls: sim.walls().fixed_walls().to_vec(),
+        gate: sim.walls().gate().copied(),
+        dumps: Vec::new(),
+        status: RunStatus::Running,
+        failure: None,
+        steps: 0,
+        wall_time_s: 0.0,
+    };
+    let start = Instant::now();
+    let mut last_report = start;
+    let report = |sim: &Simulation, progress: &mut dyn ProgressSink| {
+        let wall = start.elapsed().as_secs_f64();
+        progress.update(&Progress {
+            time: sim.time(),
+            t_end: case.t_end,
+            steps: sim.steps(),
+            steps_per_s: if wall > 0.0 {
+                sim.steps() as f64 / wall
+            } else {
+                0.0
+            },
+            wall_time_s: wall,
+        });
+    };
+
+    for (index, &target) in dump_times(case).iter().enumerate() {
+        let stepped = step_to(&mut sim, target, &mut last_report, &mut |s| {
+            report(s, progress)
+        });
+        if let Err(err) = stepped {
+            manifest.status = RunStatus::Failed;
+            manifest.failure = Some(err.to_string());
+            manifest.steps = sim.steps();
+            manifest.wall_time_s = start.elapsed().as_secs_f64();
+            manifest.write(out_dir)?;
+            return Err(err);
+        }
+        let file = format!("dumps/{index:05}.parquet");
+        let snapshot = Snapshot::of(&sim);
+        write_parquet(&out_dir.join(&file), &snapshot)?;
+        if case.vtk {
+            write_vtp(&out_dir.join(format!("dumps/{index:05}.vtp")), &snapshot)?;
+        }
+        manifest.dumps.push(DumpEntry {
+            index,
+            time: sim.time(),
+            file,
+        });
+        manifest.steps = sim.steps();
+        manifest.wall_time_s = start.elapsed().as_secs_f64();
+        manifest.write(out_dir)?;
+        report(&sim, progress);
+    }
+    manifest.status = RunStatus::Finished;
+    manifest.wall_time_s = start.elapsed().as_secs_f64();
+    manifest.write(out_dir)?;
+    Ok(RunSummary {
+        particles: manifest.particles,
+        steps: manifest.steps,
+        wall_time_s: manifest.wall_time_s,
+        dumps: manifest.dumps,
+    })
+}
+
+/// Steps to `target`, calling `report` at most every [`PROGRESS_INTERVAL_S`].
+fn step_to(
+    sim: &mut Simulation,
+    target: f64,
+    last_report: &mut Instant,
+    report: &mut dyn FnMut(&Simulation),
+) -> Result<(), SolverError> {
+    while sim.time() < target {
+        let landed = sim.step(target)?;
+        if last_report.elapsed().as_secs_f64() >= PROGRESS_INTERVAL_S {
+            *last_report = Instant::now();
+            report(sim);
+        }
+        if landed {
+            break;
+        }
+    }
+    Ok(())
+}
+
+/// Two dump times closer than this are one dump, s.
+const SAME_TIME: f64 = 1e-9;
+
+/// The dump times of a case, ascending: t = 0, every `dump_every` (when > 0),
+/// every `at` time and t_end. The `at` times and t_end are kept exactly as
+/// given; a regular time within 1e-9 s of one of them is merged into it.
+pub fn dump_times(case: &CaseConfig) -> Vec<f64> {
+    let mut times: Vec<f64> = case.at.iter().copied().chain([0.0, case.t_end]).collect();
+    if case.dump_every > 0.0 {
+        let count = (case.t_end / case.dump_every + SAME_TIME).floor() as usize;
+        for k in 1..=count {
+            // Rounded to 1e-12 s so that 3 x 0.05 is listed as 0.15.
+            let t = (k as f64 * case.dump_every * 1e12).round() / 1e12;
+            if times.iter().all(|&u| (u - t).abs() > SAME_TIME) {
+                times.push(t);
+            }
+        }
+    }
+    times.sort_by(f64::total_cmp);
+    times.dedup_by(|a, b| (*a - *b).abs() <= SAME_TIME);
+    times
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn dump_times_merge_regular_and_exact() {
+        let case = CaseConfig {
+            t_end: 0.3,
+            dump_every: 0.1,
+            at: vec![0.2, 0.113],
+            ..CaseConfig::default()
+        };
+        assert_eq!(dump_times(&case), vec![0.0, 0.1, 0.113, 0.2, 0.3]);
+        let case = CaseConfig {
+            dump_every: 0.0,
+            ..case
+        };
+        assert_eq!(dump_times(&case), vec![0.0, 0.113, 0.2, 0.3]);
+    }
+}

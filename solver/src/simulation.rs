@@ -1,0 +1,426 @@
+//! The simulation: the particle state and the step that advances it.
+
+use std::time::Instant;
+
+use rayon::prelude::*;
+
+use crate::config::{CaseConfig, MomentumForm, WallKind};
+use crate::constants::{GRAVITY, H0_OVER_D0, RHO0};
+use crate::counters::{Counters, lap};
+use crate::eos::{self, EquationOfState};
+use crate::error::SolverError;
+use crate::geometry::Geometry;
+use crate::integrator::{self, Integrator};
+use crate::kernel::{CubicSpline, Kernel};
+use crate::neighbours::CellGrid;
+use crate::particles::{Particles, kind};
+use crate::rates::{
+    Continuity, DivergenceSums, ForceSums, Momentum, PairData, PressureSplit, pair_sums,
+};
+use crate::smoothing::SmoothingLength;
+use crate::timestep::{courant_step, fit_to_target, force_step};
+use crate::walls::{PenaltyContact, WallModel};
+
+/// The rates of change of every particle (sorted order, like [`Particles`]).
+#[derive(Debug, Clone, Default)]
+pub struct Rates {
+    /// dvx/dt, m/s^2 (Eq. (15), walls and gravity).
+    pub ax: Vec<f64>,
+    /// dvy/dt, m/s^2.
+    pub ay: Vec<f64>,
+    /// drho/dt, Eq. (1), kg/(m^3 s).
+    pub drho: Vec<f64>,
+    /// dh/dt, Eq. (17), m/s.
+    pub dh: Vec<f64>,
+}
+
+/// One SPH simulation: the state, the models, and the step.
+pub struct Simulation {
+    d0: f64,
+    h0: f64,
+    cfl: f64,
+    density_bound: f64,
+    domain: [f64; 4],
+    kernel: CubicSpline,
+    eos: Box<dyn EquationOfState>,
+    walls: Box<dyn WallModel>,
+    integrator: Box<dyn Integrator>,
+    smoothing: SmoothingLength,
+    split: PressureSplit,
+    momentum: Momentum,
+    particles: Particles,
+    grid: CellGrid,
+    cell_size: f64,
+    data: Vec<PairData>,
+    divergence: Vec<DivergenceSums>,
+    forces: Vec<ForceSums>,
+    rates: Rates,
+    /// min_i 0.25 sqrt(h_i / |a_i|) of the last momentum pass, s.
+    force_step: f64,
+    time: f64,
+    steps: u64,
+    counters: Counters,
+}
+
+impl Simulation {
+    /// Sets up a case on a geometry: the lattice, hydrostatic densities
+    /// (each particle's density is the one whose pressure is rho0 g times its
+    /// depth below its block's surface, so the run starts at rest in
+    /// equilibrium whatever the EOS), masses rho_i d0^2 (every particle owns
+    /// one lattice cell), h = h0 = 1.2 d0.
+    pub fn new(case: &CaseConfig, geometry: &Geometry) -> Result<Simulation, SolverError> {
+        case.validate().map_err(SolverError::Unsupported)?;
+        let d0 = case.d0();
+        let h0 = H0_OVER_D0 * d0;
+        let eos = eos::from_case(case);
+        let walls: Box<dyn WallModel> = match case.walls {
+            WallKind::Penalty => Box::new(PenaltyContact::new(
+                geometry.walls.clone(),
+                geometry.gate,
+                d0,
+                h0,
+                eos.sound_speed(RHO0),
+                case.wall_scale,
+            )),
+            WallKind::Dbc => {
+                return Err(SolverError::Unsupported(
+                    "walls = dbc (dynamic boundary particles) is not yet available (issue 6); use walls = penalty".into(),
+                ));
+            }
+        };
+        let mut particles = Particles::default();
+        for p in geometry.lattice(d0) {
+            let depth = geometry.surface_above(p[0], p[1]) - p[1];
+            let rho = eos.density_for_pressure(RHO0 * GRAVITY * depth);
+            particles.push(kind::FLUID, p, rho, h0, rho * d0 * d0);
+        }
+        let n = particles.len();
+        let smoothing = SmoothingLength::new(case.h, case.h_factor, h0);
+        Ok(Simulation {
+            d0,
+            h0,
+            cfl: case.cfl,
+            density_bound: case.density_bound,
+            domain: geometry.domain,
+            kernel: CubicSpline,
+            eos,
+            walls,
+            integrator: integrator::from_kind(case.integrator),
+            smoothing,
+            split: match case.momentum {
+                MomentumForm::Paper => PressureSplit::Paper,
+                MomentumForm::SquaredDensity => PressureSplit::SquaredDensity,
+            },
+            momentum: Momentum {
+                q1: case.q1,
+                q2: case.q2,
+            },
+            particles,
+            grid: CellGrid::default(),
+            // Cells of the largest support h can ever reach, so that the grid
+            // stays valid when h changes between sorts.
+            cell_size: CubicSpline.support_factor() * smoothing.h_max(),
+            data: vec![PairData::default(); n],
+            divergence: vec![DivergenceSums::default(); n],
+            forces: vec![ForceSums::default(); n],
+            rates: Rates {
+                ax: vec![0.0; n],
+                ay: vec![0.0; n],
+                drho: vec![0.0; n],
+                dh: vec![0.0; n],
+            },
+            // Before the first momentum pass the only acceleration is gravity.
+            force_step: force_step(h0, GRAVITY),
+            time: 0.0,
+            steps: 0,
+            counters: Counters::default(),
+        })
+    }
+
+    /// Simulated time, s.
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+    /// Steps taken.
+    pub fn steps(&self) -> u64 {
+        self.steps
+    }
+    /// The particle state (sorted by cell; use `id` for identity).
+    pub fn particles(&self) -> &Particles {
+        &self.particles
+    }
+    /// The rates of the last evaluation (same order as [`Simulation::particles`]).
+    pub fn rates(&self) -> &Rates {
+        &self.rates
+    }
+    /// Stage timers and pair counts so far.
+    pub fn counters(&self) -> &Counters {
+        &self.counters
+    }
+    /// Particle spacing d0, m.
+    pub fn d0(&self) -> f64 {
+        self.d0
+    }
+    /// Initial smoothing length h0, m.
+    pub fn h0(&self) -> f64 {
+        self.h0
+    }
+    /// The equation of state.
+    pub fn eos(&self) -> &dyn EquationOfState {
+        self.eos.as_ref()
+    }
+    /// The wall model.
+    pub fn walls(&self) -> &dyn WallModel {
+        self.walls.as_ref()
+    }
+
+    /// Advances by one step towards `target` (never past it) and returns
+    /// true when the step landed exactly on `target`. Checks the new state
+    /// and returns a blow-up error naming the step, time and particle.
+    ///
+    /// The step is chosen by Eq. (16) from the state at its start and by the
+    /// force criterion from the accelerations of the previous step's
+    /// momentum pass (gravity before the first).
+    pub fn step(&mut self, target: f64) -> Result<bool, SolverError> {
+        self.sort();
+        let start = Instant::now();
+        let (dt, lands) =
+            fit_to_target(self.courant_step().min(self.force_step), target - self.time);
+        self.counters.integration_s += start.elapsed().as_secs_f64();
+        // The integrator drives `self`; take it out for the call (a Box of a
+        // zero-sized scheme, so the swap does not allocate).
+        let integrator =
+            std::mem::replace(&mut self.integrator, Box::new(integrator::SymplecticEuler));
+        integrator.advance(self, dt);
+        self.integrator = integrator;
+        self.time = if lands { target } else { self.time + dt };
+        self.steps += 1;
+        self.walls.prescribe(self.time, &mut self.particles);
+        self.check()?;
+        Ok(lands)
+    }
+
+    /// Steps until `target` is reached exactly.
+    pub fn advance_to(&mut self, target: f64) -> Result<(), SolverError> {
+        while self.time < target {
+            if self.step(target)? {
+                break;
+            }
+        }
+        Ok(())
+    }
+
+    /// Eq. (16) over all particles at the current state, s.
+    fn courant_step(&self) -> f64 {
+        let (p, eos, cfl) = (&self.particles, self.eos.as_ref(), self.cfl);
+        (0..p.len())
+            .into_par_iter()
+            .with_min_len(1024)
+            .map(|i| {
+                courant_step(
+                    cfl,
+                    p.h[i],
+                    eos.sound_speed(p.rho[i]),
+                    p.vx[i].hypot(p.vy[i]),
+                )
+            })
+            .reduce(|| f64::INFINITY, f64::min)
+    }
+
+    /// Sorts the particles by cell and rebuilds the cell ranges (the
+    /// neighbour search of the following passes).
+    pub(crate) fn sort(&mut self) {
+        let now = Instant::now();
+        self.grid.rebuild(&mut self.particles, self.cell_size);
+        lap(&mut self.counters.neighbour_search_s, now);
+    }
+
+    /// Packs the pair data from the current state (EOS included).
+    fn pack(&mut self) {
+        let now = Instant::now();
+        let (p, eos, split) = (&self.particles, self.eos.as_ref(), self.split);
+        self.data
+            .par_iter_mut()
+            .enumerate()
+            .with_min_len(1024)
+            .for_each(|(i, d)| {
+                let rho = p.rho[i];
+                let pressure = eos.pressure(rho);
+                let [alpha, beta, gamma, delta] = split.factors(pressure, rho);
+                *d = PairData {
+                    x: p.x[i],
+                    y: p.y[i],
+                    vx: p.vx[i],
+                    vy: p.vy[i],
+                    h: p.h[i],
+                    m: p.m[i],
+                    vol: p.m[i] / rho,
+                    rho,
+                    c: eos.sound_speed(rho),
+                    alpha,
+                    beta,
+                    gamma,
+                    delta,
+                };
+            });
+        lap(&mut self.counters.eos_s, now);
+    }
+
+    /// The continuity pass at the current state: drho/dt by Eq. (1) and
+    /// dh/dt by Eq. (17). Needs a [`Simulation::sort`] since the last drift.
+    pub(crate) fn continuity_rates(&mut self) {
+        self.pack();
+        let now = Instant::now();
+        pair_sums(
+            &self.kernel,
+            &self.grid,
+            &self.data,
+            &Continuity,
+            &mut self.divergence,
+        );
+        let (p, smoothing, sums) = (&self.particles, self.smoothing, &self.divergence);
+        let r = &mut self.rates;
+        (&mut r.drho[..], &mut r.dh[..])
+            .into_par_iter()
+            .enumerate()
+            .with_min_len(1024)
+            .for_each(|(i, (drho, dh))| {
+                *drho = p.rho[i] * sums[i].vol_div;
+                *dh = smoothing.rate(p.h[i], -sums[i].mass_div / p.rho[i]);
+            });
+        lap(&mut self.counters.pair_loop_s, now);
+        self.counters.evaluations += 1;
+    }
+
+    /// The momentum pass at the current state for time t: Eq. (15), the
+    /// walls and gravity. Needs a [`Simulation::sort`] since the last drift.
+    pub(crate) fn momentum_rates(&mut self, t: f64) {
+        self.pack();
+        let mut now = Instant::now();
+        pair_sums(
+            &self.kernel,
+            &self.grid,
+            &self.data,
+            &self.momentum,
+            &mut self.forces,
+        );
+        now = lap(&mut self.counters.pair_loop_s, now);
+        let (p, walls, sums) = (&self.particles, self.walls.as_ref(), &self.forces);
+        let r = &mut self.rates;
+        self.force_step = (&mut r.ax[..], &mut r.ay[..])
+            .into_par_iter()
+            .enumerate()
+            .with_min_len(1024)
+            .map(|(i, (ax, ay))| {
+                let wall = walls.acceleration(t, [p.x[i], p.y[i]], [p.vx[i], p.vy[i]]);
+                *ax = sums[i].ax + wall[0];
+                *ay = sums[i].ay + wall[1] - GRAVITY;
+                force_step(p.h[i], ax.hypot(*ay))
+            })
+            .reduce(|| f64::INFINITY, f64::min);
+        lap(&mut self.counters.walls_s, now);
+        self.counters.evaluations += 1;
+        self.counters.particle_evaluations += p.len() as u64;
+        self.counters.pairs += sums.iter().map(|s| u64::from(s.pairs)).sum::<u64>();
+    }
+
+    /// Density and smoothing length advance by dt with the continuity rates.
+    pub(crate) fn kick_density(&mut self, dt: f64) {
+        let start = Instant::now();
+        let (p, r, smoothing) = (&mut self.particles, &self.rates, self.smoothing);
+        for i in 0..p.len() {
+            p.rho[i] += dt * r.drho[i];
+            p.h[i] = smoothing.clamp(p.h[i] + dt * r.dh[i]);
+        }
+        self.counters.integration_s += start.elapsed().as_secs_f64();
+    }
+
+    /// Velocity advances by dt with the momentum rates.
+    pub(crate) fn kick_velocity(&mut self, dt: f64) {
+        let start = Instant::now();
+        let (p, r) = (&mut self.particles, &self.rates);
+        for i in 0..p.len() {
+            p.vx[i] += dt * r.ax[i];
+            p.vy[i] += dt * r.ay[i];
+        }
+        self.counters.integration_s += start.elapsed().as_secs_f64();
+    }
+
+    /// Positions advance by dt with the current velocities (the old ones are
+    /// kept for the wall-crossing check).
+    pub(crate) fn drift(&mut self, dt: f64) {
+        let start = Instant::now();
+        let p = &mut self.particles;
+        p.x_prev.copy_from_slice(&p.x);
+        p.y_prev.copy_from_slice(&p.y);
+        for i in 0..p.len() {
+            p.x[i] += dt * p.vx[i];
+            p.y[i] += dt * p.vy[i];
+        }
+        self.counters.integration_s += start.elapsed().as_secs_f64();
+    }
+
+    /// The blow-up checks: finite state, inside the domain, density within
+    /// the bound, no particle through the gate. The first failing particle
+    /// in memory order is reported.
+    fn check(&mut self) -> Result<(), SolverError> {
+        let start = Instant::now();
+        let p = &self.particles;
+        let [x0, x1, y0, y1] = self.domain;
+        let failure = (0..p.len()).find_map(|i| {
+            let state = [p.x[i], p.y[i], p.vx[i], p.vy[i], p.rho[i], p.h[i]];
+            if state.iter().any(|v| !v.is_finite()) {
+                return Some((
+                    i,
+                    format!("non-finite state (x, y, vx, vy, rho, h) = {state:?}"),
+                ));
+            }
+            if p.x[i] < x0 || p.x[i] > x1 || p.y[i] < y0 || p.y[i] > y1 {
+                return Some((
+                    i,
+                    format!(
+                        "left the domain [{x0}, {x1}] x [{y0}, {y1}] m at ({:.5}, {:.5})",
+                        p.x[i], p.y[i]
+                    ),
+                ));
+            }
+            let mu = p.rho[i] / RHO0 - 1.0;
+            if mu.abs() > self.density_bound {
+                return Some((
+                    i,
+                    format!(
+                        "density {:.2} kg/m^3 is off rho0 by more than the bound {} ({:+.3})",
+                        p.rho[i], self.density_bound, mu
+                    ),
+                ));
+            }
+            self.walls
+                .crossing(self.time, [p.x_prev[i], p.y_prev[i]], [p.x[i], p.y[i]])
+                .map(|why| (i, why))
+        });
+        self.counters.checks_s += start.elapsed().as_secs_f64();
+        match failure {
+            None => Ok(()),
+            Some((i, cause)) => Err(SolverError::BlowUp {
+                step: self.steps,
+                time: self.time,
+                particle: p.id[i],
+                cause,
+            }),
+        }
+    }
+
+    /// Pressure of particle i (sorted order), Pa.
+    pub fn pressure(&self, i: usize) -> f64 {
+        self.eos.pressure(self.particles.rho[i])
+    }
+
+    /// Total mass, kg/m (summed in id order so that it does not depend on sorting).
+    pub fn total_mass(&self) -> f64 {
+        let mut by_id = vec![0.0; self.particles.len()];
+        for (&id, &m) in self.particles.id.iter().zip(&self.particles.m) {
+            by_id[id as usize] = m;
+        }
+        by_id.iter().sum()
+    }
+}

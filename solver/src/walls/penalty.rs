@@ -1,0 +1,178 @@
+//! The paper's wall model: penalty node-to-surface contact, frictionless.
+
+use super::WallModel;
+use crate::geometry::{Gate, WallLine};
+
+/// Penalty node-to-surface contact between the fluid particles (slave
+/// nodes) and rigid wall segments (master surface), SPEC section 4.
+///
+/// Each wall is a straight line of segments of length `wall_scale * d0`. A
+/// particle closer to a wall than the contact distance d0/2 feels a spring
+/// force k * penetration along the normal from its closest point on the
+/// wall, nothing tangential (free slip). The segments of one wall are
+/// collinear, so the closest point on the closest segment is the closest
+/// point on the line; each wall (and the gate, both of its faces) acts once.
+///
+/// Stiffness: per unit mass, k/m = omega^2 with omega = sqrt(wall_scale) c / h0,
+/// c the sound speed at rho0. Why: (1) with the time step of Eq. (16),
+/// omega dt <= C_CFL sqrt(wall_scale) < 2, so the explicit spring is stable
+/// and never limits dt below Eq. (16); (2) a particle arriving at speed v
+/// penetrates v / omega = v h0 / c, i.e. 0.2 d0 at 2 m/s with c = 12 m/s and
+/// 3e-4 d0 with c = 1484 m/s; (3) LS-DYNA's penalty stiffness is proportional
+/// to the segment's size (k = f K A / diagonal for shells), so a finer wall
+/// mesh is a softer wall: that is how `wall_scale` enters.
+#[derive(Debug, Clone)]
+pub struct PenaltyContact {
+    walls: Vec<WallLine>,
+    gate: Option<Gate>,
+    /// Contact distance d0/2, m.
+    contact: f64,
+    /// omega^2 = k/m, 1/s^2.
+    stiffness: f64,
+}
+
+impl PenaltyContact {
+    /// The contact for particle spacing d0, smoothing length h0, sound speed
+    /// c at rho0 and segment length `wall_scale * d0`.
+    pub fn new(
+        walls: Vec<WallLine>,
+        gate: Option<Gate>,
+        d0: f64,
+        h0: f64,
+        c: f64,
+        wall_scale: f64,
+    ) -> Self {
+        let omega = wall_scale.sqrt() * c / h0;
+        PenaltyContact {
+            walls,
+            gate,
+            contact: 0.5 * d0,
+            stiffness: omega * omega,
+        }
+    }
+
+    /// Penalty acceleration from one wall segment a-b, m/s^2 (Hooke's law on the penetration).
+    #[inline]
+    fn push_from(&self, a: [f64; 2], b: [f64; 2], p: [f64; 2]) -> [f64; 2] {
+        let q = closest_point(a, b, p);
+        let (dx, dy) = (p[0] - q[0], p[1] - q[1]);
+        let d2 = dx * dx + dy * dy;
+        if d2 >= self.contact * self.contact || d2 == 0.0 {
+            return [0.0, 0.0];
+        }
+        let d = d2.sqrt();
+        let f = self.stiffness * (self.contact - d) / d;
+        [f * dx, f * dy]
+    }
+
+    /// The gate's segment at time t, if it still reaches below its top.
+    fn gate_segment(&self, t: f64) -> Option<([f64; 2], [f64; 2])> {
+        let g = self.gate.as_ref()?;
+        let bottom = g.bottom(t);
+        (bottom < g.y_top).then_some(([g.x, bottom], [g.x, g.y_top]))
+    }
+}
+
+/// Closest point to p on the segment a-b.
+#[inline]
+fn closest_point(a: [f64; 2], b: [f64; 2], p: [f64; 2]) -> [f64; 2] {
+    let (ex, ey) = (b[0] - a[0], b[1] - a[1]);
+    let len2 = ex * ex + ey * ey;
+    let s = (((p[0] - a[0]) * ex + (p[1] - a[1]) * ey) / len2).clamp(0.0, 1.0);
+    [a[0] + s * ex, a[1] + s * ey]
+}
+
+impl WallModel for PenaltyContact {
+    fn name(&self) -> &'static str {
+        "penalty"
+    }
+
+    fn acceleration(&self, t: f64, p: [f64; 2], _v: [f64; 2]) -> [f64; 2] {
+        let mut acc = [0.0, 0.0];
+        let gate = self.gate_segment(t);
+        for (a, b) in self.walls.iter().map(|w| (w.a, w.b)).chain(gate) {
+            let f = self.push_from(a, b, p);
+            acc[0] += f[0];
+            acc[1] += f[1];
+        }
+        acc
+    }
+
+    fn crossing(&self, t: f64, from: [f64; 2], to: [f64; 2]) -> Option<String> {
+        let g = self.gate.as_ref()?;
+        let (s0, s1) = (from[0] - g.x, to[0] - g.x);
+        if s0 * s1 >= 0.0 || s0 == s1 {
+            return None;
+        }
+        // Height where the path crosses the plate's plane.
+        let y = from[1] + (to[1] - from[1]) * s0 / (s0 - s1);
+        (y > g.bottom(t) && y < g.y_top).then(|| {
+            format!(
+                "went through the gate at y = {y:.4} m (its lower edge is at {:.4} m)",
+                g.bottom(t)
+            )
+        })
+    }
+
+    fn fixed_walls(&self) -> &[WallLine] {
+        &self.walls
+    }
+
+    fn gate(&self) -> Option<&Gate> {
+        self.gate.as_ref()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::Geometry;
+
+    fn contact() -> PenaltyContact {
+        let g = Geometry::dam_break(0.018);
+        // d0 = 0.004, h0 = 0.0048, c = 12: omega^2 = 12^2 / 0.0048^2 = 6.25e6 1/s^2.
+        PenaltyContact::new(g.walls, g.gate, 0.004, 0.0048, 12.0, 1.0)
+    }
+
+    /// 0.5 mm into the bed's contact zone (y = 1.5 mm, contact 2 mm):
+    /// a = 6.25e6 * 5e-4 = 3125 m/s^2, straight up.
+    #[test]
+    fn spring_force_by_hand() {
+        let a = contact().acceleration(0.0, [1.0, 0.0015], [0.0, 0.0]);
+        assert!((a[1] - 3125.0).abs() < 1e-6, "{a:?}");
+        assert_eq!(a[0], 0.0);
+        assert_eq!(
+            contact().acceleration(0.0, [1.0, 0.0021], [0.0, 0.0]),
+            [0.0, 0.0]
+        );
+    }
+
+    /// wall_scale 2 doubles the stiffness: 6250 m/s^2.
+    #[test]
+    fn scale_changes_stiffness() {
+        let g = Geometry::dam_break(0.018);
+        let c = PenaltyContact::new(g.walls, g.gate, 0.004, 0.0048, 12.0, 2.0);
+        assert!((c.acceleration(0.0, [1.0, 0.0015], [0.0, 0.0])[1] - 6250.0).abs() < 1e-6);
+    }
+
+    /// Both faces of the gate push outward; once lifted past a particle it is free.
+    #[test]
+    fn gate_pushes_both_ways_then_lifts() {
+        let c = contact();
+        let left = c.acceleration(0.0, [0.38 - 0.001, 0.05], [0.0, 0.0]);
+        let right = c.acceleration(0.0, [0.38 + 0.001, 0.05], [0.0, 0.0]);
+        assert!((left[0] + 6250.0).abs() < 1e-6 && (right[0] - 6250.0).abs() < 1e-6);
+        // At t = 0.05 s the lower edge is at 0.075 m: a particle at 0.05 m is below it.
+        assert_eq!(
+            c.acceleration(0.05, [0.38 - 0.001, 0.05], [0.0, 0.0]),
+            [0.0, 0.0]
+        );
+    }
+
+    #[test]
+    fn crossing_the_gate_is_caught_but_passing_under_is_not() {
+        let c = contact();
+        assert!(c.crossing(0.01, [0.379, 0.1], [0.381, 0.1]).is_some());
+        assert!(c.crossing(0.1, [0.379, 0.1], [0.381, 0.1]).is_none());
+    }
+}
