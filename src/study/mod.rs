@@ -18,6 +18,7 @@ pub mod table;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
+use anyhow::Context as _;
 use serde::Serialize;
 use serde_json::{Value, json};
 
@@ -158,8 +159,8 @@ impl StudyDone {
             "{} cases: {} ran, {} post-processed only, {} already complete, {} failed\n",
             s.cases, s.ran, s.posted, s.skipped, s.failed
         );
-        for (id, why) in &s.failures {
-            let _ = writeln!(text, "  failed {id}: {why}");
+        for failure in &s.failures {
+            let _ = writeln!(text, "  failed {}: {}", failure.id, failure.reason);
         }
         let _ = writeln!(
             text,
@@ -183,7 +184,9 @@ pub fn run(
         return Err(bad_input("--jobs must be at least 1"));
     }
     let study = StudyDir::new(out);
-    study.prepare()?;
+    study
+        .prepare()
+        .with_context(|| format!("cannot prepare the study directory {}", out.display()))?;
     study.write_study_json(&study_json(selection))?;
     let engine = WetbedEngine::new(selection.post.clone(), &selection.matrix).map_err(bad_input)?;
     let cores = std::thread::available_parallelism().map_or(1, |n| n.get());

@@ -96,17 +96,29 @@ pub struct Summary {
     /// Cases that stand failed (now or before).
     pub failed: usize,
     /// The failed cases and why.
-    pub failures: Vec<(String, String)>,
+    pub failures: Vec<Failure>,
+}
+
+/// A failed case and why it failed.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Failure {
+    /// The case id.
+    pub id: String,
+    /// The reason (`run: ...` or `post: ...`).
+    pub reason: String,
 }
 
 impl Summary {
     /// Tallies the outcomes.
     pub fn of(outcomes: &[CaseOutcome]) -> Self {
         let count = |a: Action| outcomes.iter().filter(|o| o.action == a).count();
-        let failures: Vec<(String, String)> = outcomes
+        let failures: Vec<Failure> = outcomes
             .iter()
             .filter(|o| o.status == CaseStatus::Failed)
-            .map(|o| (o.id.clone(), o.failure.clone().unwrap_or_default()))
+            .map(|o| Failure {
+                id: o.id.clone(),
+                reason: o.failure.clone().unwrap_or_default(),
+            })
             .collect();
         Summary {
             cases: outcomes.len(),
@@ -452,7 +464,7 @@ mod tests {
         };
         let first = run(&study, &engine, false);
         assert_eq!((first.ran, first.failed), (3, 2));
-        let reasons: Vec<&str> = first.failures.iter().map(|(_, r)| r.as_str()).collect();
+        let reasons: Vec<&str> = first.failures.iter().map(|f| f.reason.as_str()).collect();
         assert_eq!(reasons[0], "run: blew up at step 7");
         assert!(
             reasons[1].starts_with("post: panicked: index out of bounds"),
