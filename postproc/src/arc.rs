@@ -159,10 +159,11 @@ fn covering_arcs(
             return;
         }
         let (dx, dy) = (snap.x[j] - xi, snap.y[j] - yi);
-        let d = dx.hypot(dy);
-        if d == 0.0 {
-            return; // a duplicate particle says nothing about directions
+        let d2 = dx * dx + dy * dy;
+        if d2 == 0.0 || d2 >= 4.0 * radius * radius {
+            return; // a duplicate says nothing about directions; a far one covers nothing
         }
+        let d = d2.sqrt();
         if let Some(half) = covered_half_angle(radius, radius, d) {
             covered.push((dy.atan2(dx) - half, 2.0 * half));
         }

@@ -8,7 +8,7 @@
 use crate::triangulate::{FluidMesh, Node};
 use crate::{PostError, Snapshot};
 use rayon::prelude::*;
-use spade::handles::FixedVertexHandle;
+use spade::handles::{FixedFaceHandle, FixedVertexHandle, InnerTag};
 use spade::{Point2, PositionInTriangulation, Triangulation};
 
 /// A structured grid: nodes at (x0 + i dx, y0 + j dy), i < nx, j < ny;
@@ -225,7 +225,64 @@ pub fn interpolate_to_grid(mesh: &FluidMesh, spec: &GridSpec, values: &NodeValue
     }
 }
 
-/// One grid row, walking from node to node.
+/// Barycentric coordinates may be this much below 0 and still count as
+/// inside: nodes on an edge then belong to a face on either side.
+const INSIDE_TOLERANCE: f64 = 1e-12;
+
+/// Steps of the short walk tried before asking spade.
+const SHORT_WALK_STEPS: usize = 6;
+
+/// Where the short walk ended.
+enum Walk {
+    /// Inside this face (index), with its barycentric coordinates.
+    Face(usize, [f64; 3]),
+    /// Beyond a convex-hull edge: outside the triangulation.
+    Outside,
+    /// Not found within [`SHORT_WALK_STEPS`] (or a degenerate face): ask spade.
+    Unknown,
+}
+
+/// Barycentric coordinates of `p` in the triangle `abc` (dimensionless,
+/// summing to 1): the weights b of Eq. (18).
+pub fn barycentric_coordinates(p: [f64; 2], a: [f64; 2], b: [f64; 2], c: [f64; 2]) -> [f64; 3] {
+    let det = (b[1] - c[1]) * (a[0] - c[0]) + (c[0] - b[0]) * (a[1] - c[1]);
+    let l1 = ((b[1] - c[1]) * (p[0] - c[0]) + (c[0] - b[0]) * (p[1] - c[1])) / det;
+    let l2 = ((c[1] - a[1]) * (p[0] - c[0]) + (a[0] - c[0]) * (p[1] - c[1])) / det;
+    [l1, l2, 1.0 - l1 - l2]
+}
+
+/// The short walk: from the previous node's face, step across the edge
+/// opposite the most negative barycentric coordinate until the node is
+/// inside. Grid nodes are a spacing apart, so this mostly ends in the
+/// same face or a neighbour; a node beyond a hull edge is outside
+/// (the hull is convex).
+fn short_walk(mesh: &FluidMesh, start: usize, p: [f64; 2]) -> Walk {
+    let mut face = start;
+    for _ in 0..SHORT_WALK_STEPS {
+        let [a, b, c] = mesh.corners[face].map(|v| mesh.positions[v as usize]);
+        let w = barycentric_coordinates(p, a, b, c);
+        if !w.iter().all(|v| v.is_finite()) {
+            return Walk::Unknown;
+        }
+        let (worst, &lowest) = w
+            .iter()
+            .enumerate()
+            .min_by(|x, y| x.1.total_cmp(y.1))
+            .expect("three weights");
+        if lowest >= -INSIDE_TOLERANCE {
+            return Walk::Face(face, w);
+        }
+        match mesh.across[face][worst] {
+            crate::triangulate::OUTER_FACE => return Walk::Outside,
+            next => face = next as usize,
+        }
+    }
+    Walk::Unknown
+}
+
+/// One grid row, walking from node to node: first the short walk from the
+/// previous node's face, and where that does not settle it, spade's
+/// `locate_with_hint` from a corner of that face.
 fn interpolate_row(
     mesh: &FluidMesh,
     spec: &GridSpec,
@@ -235,65 +292,99 @@ fn interpolate_row(
     row: &mut [f64],
 ) {
     let k = values.names.len();
-    let tri = &mesh.tri;
     let y = spec.y(j);
-    let mut hint: Option<FixedVertexHandle> = None;
+    let mut last_face: Option<usize> = None;
     for i in 0..spec.nx {
         let point = Point2::new(spec.x(i), y);
-        let position = match hint {
-            Some(h) => tri.locate_with_hint(point, h),
-            None => tri.locate(point),
-        };
         let slot = &mut row[i * k..(i + 1) * k];
-        let (next_hint, inside) = match position {
-            PositionInTriangulation::OnFace(face) => {
-                let f = tri.face(face);
-                let vs = f.vertices();
-                let inside = mesh.is_fluid(face);
+        let walk = last_face.map_or(Walk::Unknown, |f| short_walk(mesh, f, [point.x, point.y]));
+        let inside = match walk {
+            Walk::Face(face, b) => {
+                last_face = Some(face);
+                let inside = mesh.fluid[face];
                 if inside {
-                    fill_from_face(
-                        values,
-                        vs.map(|v| v.fix().index()),
-                        f.barycentric_interpolation(point),
-                        slot,
-                    );
+                    fill_from_face(values, mesh.corners[face].map(|v| v as usize), b, slot);
                 }
-                (vs[0].fix(), inside)
+                inside
             }
-            PositionInTriangulation::OnEdge(edge) => {
-                let e = tri.directed_edge(edge);
-                let kept = [e.face(), e.rev().face()]
-                    .into_iter()
-                    .filter_map(|f| f.as_inner())
-                    .find(|f| mesh.is_fluid(f.fix()));
-                if let Some(f) = kept {
-                    let vs = f.vertices();
-                    fill_from_face(
-                        values,
-                        vs.map(|v| v.fix().index()),
-                        f.barycentric_interpolation(point),
-                        slot,
-                    );
+            Walk::Outside => false,
+            Walk::Unknown => {
+                let hint = last_face.map_or(FixedVertexHandle::from_index(0), |f| {
+                    FixedVertexHandle::from_index(mesh.corners[f][0] as usize)
+                });
+                let (face, inside) = locate_with_spade(mesh, values, point, hint, slot);
+                if let Some(f) = face {
+                    last_face = Some(f.index());
                 }
-                (e.from().fix(), kept.is_some())
+                inside
             }
-            PositionInTriangulation::OnVertex(v) => {
-                let vertex = tri.vertex(v);
-                let inside = vertex
-                    .out_edges()
-                    .any(|e| e.face().as_inner().is_some_and(|f| mesh.is_fluid(f.fix())));
-                if inside {
-                    slot.copy_from_slice(values.at(v.index()));
-                }
-                (v, inside)
-            }
-            PositionInTriangulation::OutsideOfConvexHull(edge) => {
-                (tri.directed_edge(edge).from().fix(), false)
-            }
-            PositionInTriangulation::NoTriangulation => return,
         };
         mask[i] = inside;
-        hint = Some(next_hint);
+    }
+}
+
+/// spade's exact point location from `hint`; returns a face to continue
+/// the walk from and whether the node is fluid (filling `slot` if so).
+fn locate_with_spade(
+    mesh: &FluidMesh,
+    values: &NodeValues,
+    point: Point2<f64>,
+    hint: FixedVertexHandle,
+    slot: &mut [f64],
+) -> (Option<FixedFaceHandle<InnerTag>>, bool) {
+    let tri = &mesh.tri;
+    match tri.locate_with_hint(point, hint) {
+        PositionInTriangulation::OnFace(face) => {
+            let f = tri.face(face);
+            let inside = mesh.is_fluid(face);
+            if inside {
+                fill_from_face(
+                    values,
+                    f.vertices().map(|v| v.fix().index()),
+                    f.barycentric_interpolation(point),
+                    slot,
+                );
+            }
+            (Some(face), inside)
+        }
+        PositionInTriangulation::OnEdge(edge) => {
+            let e = tri.directed_edge(edge);
+            let faces: Vec<_> = [e.face(), e.rev().face()]
+                .into_iter()
+                .filter_map(|f| f.as_inner())
+                .collect();
+            let kept = faces.iter().find(|f| mesh.is_fluid(f.fix()));
+            if let Some(f) = kept {
+                fill_from_face(
+                    values,
+                    f.vertices().map(|v| v.fix().index()),
+                    f.barycentric_interpolation(point),
+                    slot,
+                );
+            }
+            (faces.first().map(|f| f.fix()), kept.is_some())
+        }
+        PositionInTriangulation::OnVertex(v) => {
+            let vertex = tri.vertex(v);
+            let faces: Vec<_> = vertex
+                .out_edges()
+                .filter_map(|e| e.face().as_inner())
+                .collect();
+            let inside = faces.iter().any(|f| mesh.is_fluid(f.fix()));
+            if inside {
+                slot.copy_from_slice(values.at(v.index()));
+            }
+            (faces.first().map(|f| f.fix()), inside)
+        }
+        PositionInTriangulation::OutsideOfConvexHull(edge) => (
+            tri.directed_edge(edge)
+                .rev()
+                .face()
+                .as_inner()
+                .map(|f| f.fix()),
+            false,
+        ),
+        PositionInTriangulation::NoTriangulation => (None, false),
     }
 }
 

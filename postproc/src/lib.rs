@@ -36,12 +36,17 @@
 //! `cargo run --release -p wetbed-postproc --example triangle_rule_figure`.)
 
 mod arc;
+pub mod bench;
 mod dummies;
 mod error;
 mod grid;
 mod neighbours;
+mod output;
 mod overlap;
+mod pipeline;
+pub mod read;
 mod snapshot;
+mod stages;
 mod streamlines;
 mod surface;
 mod triangulate;
@@ -54,7 +59,14 @@ pub use grid::{
     FLOW_FIELDS, GridFields, GridSpec, NodeValues, barycentric_value, interpolate_to_grid,
 };
 pub use overlap::{OverlapError, overlap_error, point_in_polygon};
+pub use pipeline::{
+    DEFAULT_SHIFT, Metrics, PostOptions, Shift, ShiftPoint, TIME_TOLERANCE, TimeMetrics, post_run,
+    state_at,
+};
 pub use snapshot::Snapshot;
+pub use stages::{
+    ARC_RADIUS_D0, DUMMY_SPACING_D0, SnapshotPost, StageTimes, SurfaceParams, process_snapshot,
+};
 pub use streamlines::{STREAMLINE_SEED, rk4_step, streamlines, velocity_at};
 pub use surface::{eta, free_surface_profile};
 pub use triangulate::{

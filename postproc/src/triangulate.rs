@@ -17,7 +17,7 @@
 //! `docs/fluid-triangle-rule.svg` and the tests in `tests/fluid_region.rs`.
 
 use crate::{Dummies, PostError, Snapshot};
-use spade::handles::FixedFaceHandle;
+use spade::handles::{FixedFaceHandle, FixedVertexHandle};
 use spade::{DelaunayTriangulation, HasPosition, Point2, Triangulation};
 
 /// A vertex of the triangulation: a fluid particle or a dummy node.
@@ -51,15 +51,55 @@ impl HasPosition for Node {
     }
 }
 
+/// A hint generator that remembers nothing: every lookup passes its own
+/// hint (the walk from the previous grid node), and a shared "last used
+/// vertex" would only make the threads fight over one cache line.
+#[derive(Debug, Default, Clone, Copy)]
+pub struct NoHint;
+
+impl spade::HintGenerator<f64> for NoHint {
+    fn get_hint(&self, _: Point2<f64>) -> FixedVertexHandle {
+        FixedVertexHandle::from_index(0)
+    }
+    fn notify_vertex_lookup(&self, _: FixedVertexHandle) {}
+    fn notify_vertex_inserted(&mut self, _: FixedVertexHandle, _: Point2<f64>) {}
+    fn notify_vertex_removed(
+        &mut self,
+        _: Option<Point2<f64>>,
+        _: FixedVertexHandle,
+        _: Point2<f64>,
+    ) {
+    }
+    fn initialize_from_triangulation<TR, V>(_: &TR) -> Self
+    where
+        TR: Triangulation<Vertex = V>,
+        V: HasPosition<Scalar = f64>,
+    {
+        NoHint
+    }
+}
+
+/// spade's Delaunay triangulation of the particles, dummies and wall nodes.
+pub type MeshTriangulation = DelaunayTriangulation<Node, (), (), (), NoHint>;
+
 /// The triangulation with its fluid triangles marked.
 pub struct FluidMesh {
     /// spade's Delaunay triangulation of particles and dummies.
-    pub tri: DelaunayTriangulation<Node>,
+    pub tri: MeshTriangulation,
     /// Per face index (spade's, the outer face 0 included): kept as fluid.
     pub fluid: Vec<bool>,
     /// ARC radius the rule used, m.
     pub radius: f64,
+    /// Per face index: its corners' vertex indices, counter-clockwise.
+    pub(crate) corners: Vec<[u32; 3]>,
+    /// Per face index: the face across the edge opposite corner k (0 = outside).
+    pub(crate) across: Vec<[u32; 3]>,
+    /// Per vertex index: its position, m.
+    pub(crate) positions: Vec<[f64; 2]>,
 }
+
+/// spade's index of the outer face.
+pub(crate) const OUTER_FACE: u32 = 0;
 
 /// How far beyond the ARC radius a fluid triangle's centroid may lie, as a
 /// factor of r (see the module doc).
@@ -105,19 +145,39 @@ pub fn triangulate(
         .chain(seeded(dummies, NodeKind::Dummy))
         .chain(seeded(wall_nodes, NodeKind::Wall))
         .collect();
-    let tri = DelaunayTriangulation::<Node>::bulk_load(nodes)
+    let tri = MeshTriangulation::bulk_load(nodes)
         .map_err(|e| PostError::Triangulation(format!("{e:?}")))?;
+    // Flat copies of the topology: the grid walk reads these arrays
+    // instead of chasing spade's half-edges for every node.
+    let positions: Vec<[f64; 2]> = tri
+        .vertices()
+        .map(|v| [v.position().x, v.position().y])
+        .collect();
+    let mut corners = vec![[0u32; 3]; tri.num_all_faces()];
+    let mut across = vec![[OUTER_FACE; 3]; tri.num_all_faces()];
     let mut fluid = vec![false; tri.num_all_faces()];
     for face in tri.inner_faces() {
-        let vs = face.vertices();
-        let corners = vs.map(|v| [v.position().x, v.position().y]);
+        let f = face.fix().index();
+        let vs = face.vertices().map(|v| v.fix().index());
+        let edges = face.adjacent_edges();
+        corners[f] = vs.map(|v| v as u32);
+        // adjacent_edges()[k] runs from corner k to corner k + 1: the edge
+        // opposite corner k is number k + 1.
+        across[f] = [1, 2, 0].map(|e| edges[e].rev().face().fix().index() as u32);
         let parents = vs.map(|v| {
-            let p = v.data().parent as usize;
+            let p = tri.vertex(FixedVertexHandle::from_index(v)).data().parent as usize;
             [snap.x[p], snap.y[p]]
         });
-        fluid[face.fix().index()] = is_fluid_triangle(corners, parents, radius);
+        fluid[f] = is_fluid_triangle(vs.map(|v| positions[v]), parents, radius);
     }
-    Ok(FluidMesh { tri, fluid, radius })
+    Ok(FluidMesh {
+        tri,
+        fluid,
+        radius,
+        corners,
+        across,
+        positions,
+    })
 }
 
 impl FluidMesh {

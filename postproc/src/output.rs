@@ -1,0 +1,111 @@
+//! Writing `post/` atomically: a temporary file in the same directory,
+//! then a rename, so a killed run never leaves half a file.
+
+use crate::{GridFields, GridSpec, PostError};
+use polars::prelude::*;
+use std::io::Write;
+use std::path::Path;
+
+/// Writes `path` through `fill` into a temporary sibling, then renames it.
+pub fn write_atomic(
+    path: &Path,
+    fill: impl FnOnce(&mut std::fs::File) -> Result<(), PostError>,
+) -> Result<(), PostError> {
+    let name = path.file_name().and_then(|n| n.to_str()).unwrap_or("out");
+    let tmp = path.with_file_name(format!(".{name}.tmp{}", std::process::id()));
+    let mut file = std::fs::File::create(&tmp).map_err(|e| PostError::io(&tmp, e))?;
+    let result = fill(&mut file).and_then(|_| file.sync_all().map_err(|e| PostError::io(&tmp, e)));
+    if let Err(e) = result {
+        let _ = std::fs::remove_file(&tmp);
+        return Err(e);
+    }
+    std::fs::rename(&tmp, path).map_err(|e| PostError::io(path, e))
+}
+
+fn write_text(path: &Path, text: &str) -> Result<(), PostError> {
+    write_atomic(path, |f| {
+        f.write_all(text.as_bytes())
+            .map_err(|e| PostError::io(path, e))
+    })
+}
+
+/// Pretty JSON.
+pub fn write_json(path: &Path, value: &impl serde::Serialize) -> Result<(), PostError> {
+    let text = serde_json::to_string_pretty(value).map_err(|e| PostError::Output {
+        path: path.into(),
+        message: e.to_string(),
+    })?;
+    write_text(path, &(text + "\n"))
+}
+
+/// `surface_KK.csv`: `x,y`, the dummy polylines one after the other.
+pub fn write_surface(path: &Path, lines: &[Vec<[f64; 2]>]) -> Result<(), PostError> {
+    let mut text = String::from("x,y\n");
+    for p in lines.iter().flatten() {
+        text.push_str(&format!("{},{}\n", p[0], p[1]));
+    }
+    write_text(path, &text)
+}
+
+/// `eta_KK.csv`: `x,eta`, an empty cell where a column has no fluid.
+pub fn write_eta(path: &Path, spec: &GridSpec, eta: &[Option<f64>]) -> Result<(), PostError> {
+    let mut text = String::from("x,eta\n");
+    for (i, h) in eta.iter().enumerate() {
+        match h {
+            Some(h) => text.push_str(&format!("{},{}\n", spec.x(i), h)),
+            None => text.push_str(&format!("{},\n", spec.x(i))),
+        }
+    }
+    write_text(path, &text)
+}
+
+/// `streamlines_KK.csv`: `line,x,y`.
+pub fn write_streamlines(path: &Path, lines: &[Vec<[f64; 2]>]) -> Result<(), PostError> {
+    let mut text = String::from("line,x,y\n");
+    for (k, line) in lines.iter().enumerate() {
+        for p in line {
+            text.push_str(&format!("{k},{},{}\n", p[0], p[1]));
+        }
+    }
+    write_text(path, &text)
+}
+
+/// `shift_scan.csv`: `shift,mean_error`.
+pub fn write_shift_scan(path: &Path, scan: &[crate::ShiftPoint]) -> Result<(), PostError> {
+    let mut text = String::from("shift,mean_error\n");
+    for p in scan {
+        text.push_str(&format!("{},{}\n", p.shift, p.mean_error));
+    }
+    write_text(path, &text)
+}
+
+/// `grid_KK.parquet`: `x, y, fluid, vmag, vx, vy, p, rho`, one row per
+/// node, x fastest, NaN where no fluid.
+pub fn write_grid(path: &Path, grid: &GridFields) -> Result<(), PostError> {
+    let s = &grid.spec;
+    let n = s.len();
+    let xs: Vec<f64> = (0..n).map(|k| s.x(k % s.nx)).collect();
+    let ys: Vec<f64> = (0..n).map(|k| s.y(k / s.nx)).collect();
+    let mut columns = vec![
+        Column::new("x".into(), xs),
+        Column::new("y".into(), ys),
+        Column::new("fluid".into(), grid.fluid.clone()),
+    ];
+    for name in &grid.names {
+        columns.push(Column::new(
+            name.as_str().into(),
+            grid.field(name).unwrap_or_default(),
+        ));
+    }
+    let fail = |e: PolarsError| PostError::Output {
+        path: path.into(),
+        message: e.to_string(),
+    };
+    let mut df = DataFrame::new_infer_height(columns).map_err(fail)?;
+    write_atomic(path, |f| {
+        ParquetWriter::new(f)
+            .finish(&mut df)
+            .map(|_| ())
+            .map_err(fail)
+    })
+}

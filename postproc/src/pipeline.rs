@@ -1,0 +1,410 @@
+//! `post_run`: a whole run against a reference set, written to `post/`
+//! (contract 4 of ARCHITECTURE.md).
+
+use crate::output;
+use crate::read::{RunSource, SourceOptions};
+use crate::stages::{SnapshotPost, SurfaceParams, process_snapshot};
+use crate::{GridSpec, PostError, Snapshot, eta, free_surface_profile, overlap_error, streamlines};
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicUsize, Ordering};
+use wetbed_reference::{Profile, ReferenceSet};
+
+/// The paper's time shift, s (after Jánosi et al.).
+pub const DEFAULT_SHIFT: f64 = 0.043;
+
+/// Dumps closer than this to the wanted time are taken as at it, s.
+pub const TIME_TOLERANCE: f64 = 1e-6;
+
+/// How the simulation clock is aligned with the experiment's.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Shift {
+    /// Compare the state at t_exp - shift with the profile at t_exp, s.
+    Fixed(f64),
+    /// Scan shifts from `min` to `max` (s) by `step` and take the one with
+    /// the smallest mean error.
+    Auto {
+        /// First shift, s.
+        min: f64,
+        /// Last shift, s.
+        max: f64,
+        /// Scan step, s.
+        step: f64,
+    },
+}
+
+impl Default for Shift {
+    fn default() -> Self {
+        Shift::Fixed(DEFAULT_SHIFT)
+    }
+}
+
+impl Shift {
+    /// The default scan of `--shift auto`: 0 to 0.1 s by 5 ms.
+    pub const AUTO: Shift = Shift::Auto {
+        min: 0.0,
+        max: 0.1,
+        step: 0.005,
+    };
+
+    fn candidates(&self) -> Result<Vec<f64>, PostError> {
+        match *self {
+            Shift::Fixed(s) if s.is_finite() => Ok(vec![s]),
+            Shift::Auto { min, max, step }
+                if step > 0.0 && max >= min && (max - min) / step < 10_000.0 =>
+            {
+                let n = ((max - min) / step + 1e-9).floor() as usize;
+                Ok((0..=n).map(|k| min + k as f64 * step).collect())
+            }
+            other => Err(PostError::Invalid(format!("bad shift {other:?}"))),
+        }
+    }
+}
+
+/// Options of [`post_run`].
+#[derive(Debug, Clone)]
+pub struct PostOptions {
+    /// Reference spec for `wetbed_reference::resolve` (`spheric-d38`, `stoker`, a path).
+    pub reference: String,
+    /// Time alignment.
+    pub shift: Shift,
+    /// Grid spacing, m.
+    pub grid: f64,
+    /// Grid window `[x0, x1, y0, y1]`, m; `None`: the reference's x window,
+    /// y from 0 to above the highest fluid particle or profile point.
+    pub window: Option<[f64; 4]>,
+    /// ARC radius, m; `None`: [`crate::ARC_RADIUS_D0`] x d0.
+    pub arc_radius: Option<f64>,
+    /// Dummy spacing, m; `None`: [`crate::DUMMY_SPACING_D0`] x d0.
+    pub dummy_spacing: Option<f64>,
+    /// Particle spacing d0, m, for foreign dumps (else estimated from the particles).
+    pub d0: Option<f64>,
+    /// Streamlines per time.
+    pub seeds: usize,
+    /// Output directory; `None`: `RUN_DIR/post/`.
+    pub out: Option<PathBuf>,
+    /// Dump format and, for foreign dumps, times and tank walls.
+    pub source: SourceOptions,
+    /// Height above the still depth that marks the bore front, m.
+    pub front_threshold: f64,
+}
+
+impl Default for PostOptions {
+    fn default() -> Self {
+        PostOptions {
+            reference: wetbed_reference::SPHERIC_D38.to_string(),
+            shift: Shift::default(),
+            grid: 0.001,
+            window: None,
+            arc_radius: None,
+            dummy_spacing: None,
+            d0: None,
+            seeds: 35,
+            out: None,
+            source: SourceOptions::default(),
+            front_threshold: wetbed_reference::DEFAULT_FRONT_THRESHOLD,
+        }
+    }
+}
+
+/// One profile time in `metrics.json`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct TimeMetrics {
+    /// Experiment time, s.
+    pub t_exp: f64,
+    /// Simulation time compared, t_exp - shift, s.
+    pub t_sim: f64,
+    /// Overlap error, a fraction.
+    pub error: f64,
+    /// Grid nodes with experimental water (in the profile's x window).
+    pub exp_nodes: usize,
+    /// Grid nodes where exactly one side has water.
+    pub mismatch_nodes: usize,
+    /// True when no dump was at t_sim and the particles were interpolated
+    /// linearly in time between the two nearest dumps.
+    pub interpolated: bool,
+    /// Bore front of the simulation (from eta(x)), m.
+    pub front_sim: Option<f64>,
+    /// Bore front of the experiment, m.
+    pub front_exp: Option<f64>,
+}
+
+/// One point of the `--shift auto` scan.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct ShiftPoint {
+    /// Shift, s.
+    pub shift: f64,
+    /// Mean error at that shift.
+    pub mean_error: f64,
+}
+
+/// `post/metrics.json` (contract 4).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Metrics {
+    /// Mean of the per-time errors, a fraction.
+    pub mean_error: f64,
+    /// One entry per reference time, in the reference's order.
+    pub per_time: Vec<TimeMetrics>,
+    /// Shift used, s.
+    pub shift: f64,
+    /// Grid spacing, m (the error depends on it).
+    pub grid_spacing: f64,
+    /// Reference set name.
+    pub reference: String,
+    /// ARC radius, m.
+    pub arc_radius: f64,
+    /// Dummy spacing, m.
+    pub dummy_spacing: f64,
+    /// Particle spacing d0 used for the defaults, m.
+    pub d0: f64,
+    /// Version of wetbed that post-processed.
+    pub wetbed_version: String,
+    /// Grid window `[x0, x1, y0, y1]`, m.
+    pub window: [f64; 4],
+    /// Error versus shift, with `--shift auto`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub shift_scan: Option<Vec<ShiftPoint>>,
+}
+
+/// The state of a run at time `t`: the dump at `t` (within
+/// [`TIME_TOLERANCE`]), or the two dumps around it blended by id. Returns
+/// the snapshot and whether it was interpolated.
+pub fn state_at(source: &RunSource, t: f64) -> Result<(Snapshot, bool), PostError> {
+    let dumps = &source.dumps;
+    if let Some(k) = dumps
+        .iter()
+        .position(|d| (d.time - t).abs() <= TIME_TOLERANCE)
+    {
+        return Ok((source.load(k)?, false));
+    }
+    let after = dumps.iter().position(|d| d.time > t);
+    match after {
+        Some(b) if b > 0 => {
+            let (sa, sb) = (source.load(b - 1)?, source.load(b)?);
+            Ok((Snapshot::lerp_by_id(&sa, &sb, t)?, true))
+        }
+        _ => Err(PostError::Invalid(format!(
+            "{}: no dumps around t = {t:.4} s (the run has {:.4} .. {:.4} s); lower the shift or extend the run",
+            source.dir.display(),
+            dumps[0].time,
+            dumps[dumps.len() - 1].time
+        ))),
+    }
+}
+
+/// Post-processes the run in `run_dir` against `opts.reference` and writes
+/// `post/` (contract 4); `progress(done, total)` is called as work finishes.
+pub fn post_run(
+    run_dir: &Path,
+    opts: &PostOptions,
+    progress: &(dyn Fn(usize, usize) + Sync),
+) -> Result<Metrics, PostError> {
+    let source = RunSource::open(run_dir, &opts.source)?;
+    let reference = match source.depth {
+        Some(depth) => wetbed_reference::resolve(&opts.reference, depth),
+        None => wetbed_reference::resolve_spec(&opts.reference, None),
+    }
+    .map_err(|e| PostError::Reference(e.to_string()))?;
+    let shifts = opts.shift.candidates()?;
+    let times: Vec<f64> = reference.times();
+    let total = shifts.len() * times.len() * usize::from(shifts.len() > 1) + times.len();
+    let done = AtomicUsize::new(0);
+    let tick = || progress(done.fetch_add(1, Ordering::Relaxed) + 1, total);
+
+    let d0 = match opts.d0.or(source.d0) {
+        Some(d0) => d0,
+        None => source.load(0)?.estimate_spacing(),
+    };
+    let params = SurfaceParams::for_spacing(d0, opts.arc_radius, opts.dummy_spacing)?;
+    let window = match opts.window {
+        Some(w) => w,
+        None => default_window(&source, &reference, &shifts, params.radius, opts.grid)?,
+    };
+    let spec = GridSpec::from_window(window, opts.grid)?;
+
+    let (shift, shift_scan) = if shifts.len() == 1 {
+        (shifts[0], None)
+    } else {
+        let scan = scan_shifts(&source, &reference, &shifts, params, &spec, &tick)?;
+        let best = scan
+            .iter()
+            .min_by(|a, b| a.mean_error.total_cmp(&b.mean_error))
+            .expect("non-empty scan");
+        (best.shift, Some(scan))
+    };
+
+    let out_dir = opts.out.clone().unwrap_or_else(|| run_dir.join("post"));
+    std::fs::create_dir_all(&out_dir).map_err(|e| PostError::io(&out_dir, e))?;
+    let per_time = reference
+        .profiles
+        .par_iter()
+        .enumerate()
+        .map(|(k, profile)| {
+            let result = post_one_time(
+                &source, &reference, profile, shift, params, &spec, opts, k, &out_dir,
+            );
+            tick();
+            result
+        })
+        .collect::<Result<Vec<TimeMetrics>, PostError>>()?;
+    let metrics = Metrics {
+        mean_error: per_time.iter().map(|t| t.error).sum::<f64>() / per_time.len() as f64,
+        per_time,
+        shift,
+        grid_spacing: opts.grid,
+        reference: reference.name.clone(),
+        arc_radius: params.radius,
+        dummy_spacing: params.dummy_spacing,
+        d0,
+        wetbed_version: env!("CARGO_PKG_VERSION").to_string(),
+        window: spec.window(),
+        shift_scan,
+    };
+    if let Some(scan) = &metrics.shift_scan {
+        output::write_shift_scan(&out_dir.join("shift_scan.csv"), scan)?;
+    }
+    output::write_json(&out_dir.join("metrics.json"), &metrics)?;
+    Ok(metrics)
+}
+
+/// The grid window: the reference's x window; y from 0 to the highest
+/// profile point or fluid particle (plus r) at the compared times, rounded
+/// up to a whole centimetre.
+fn default_window(
+    source: &RunSource,
+    reference: &ReferenceSet,
+    shifts: &[f64],
+    radius: f64,
+    spacing: f64,
+) -> Result<[f64; 4], PostError> {
+    let (x0, x1) = reference.x_window();
+    let profile_top = reference
+        .profiles
+        .iter()
+        .map(Profile::y_max)
+        .fold(0.0, f64::max);
+    let (t_lo, t_hi) = times_span(reference, shifts);
+    let fluid_top = source
+        .dumps
+        .par_iter()
+        .enumerate()
+        .filter(|(k, d)| {
+            // The dumps compared, and the ones just outside that interpolation may use.
+            let next = source.dumps.get(k + 1).map(|n| n.time);
+            let prev = k.checked_sub(1).map(|j| source.dumps[j].time);
+            let t = d.time;
+            (t >= t_lo - TIME_TOLERANCE && t <= t_hi + TIME_TOLERANCE)
+                || (t < t_lo && next.is_some_and(|n| n > t_lo))
+                || (t > t_hi && prev.is_some_and(|p| p < t_hi))
+        })
+        .map(|(k, _)| {
+            source
+                .load(k)
+                .map(|s| s.y.iter().copied().fold(0.0, f64::max))
+        })
+        .try_reduce(|| 0.0, |a, b| Ok(f64::max(a, b)))?;
+    let top = (profile_top.max(fluid_top + radius) / 0.01).ceil() * 0.01;
+    Ok([x0, x1, 0.0, top.max(spacing)])
+}
+
+/// The smallest and largest simulation time compared, s.
+fn times_span(reference: &ReferenceSet, shifts: &[f64]) -> (f64, f64) {
+    let times = reference.times();
+    let lo = times.iter().copied().fold(f64::INFINITY, f64::min)
+        - shifts.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    let hi = times.iter().copied().fold(f64::NEG_INFINITY, f64::max)
+        - shifts.iter().copied().fold(f64::INFINITY, f64::min);
+    (lo, hi)
+}
+
+/// Mean error at every candidate shift (fluid masks only).
+fn scan_shifts(
+    source: &RunSource,
+    reference: &ReferenceSet,
+    shifts: &[f64],
+    params: SurfaceParams,
+    spec: &GridSpec,
+    tick: &(dyn Fn() + Sync),
+) -> Result<Vec<ShiftPoint>, PostError> {
+    let pairs: Vec<(f64, &Profile)> = shifts
+        .iter()
+        .flat_map(|&s| reference.profiles.iter().map(move |p| (s, p)))
+        .collect();
+    let errors = pairs
+        .par_iter()
+        .map(|&(shift, profile)| {
+            let t = profile.time - shift;
+            let (snap, _) = state_at(source, t)?;
+            let post = process_snapshot(&snap, &source.walls_at(t), params, spec, false)?;
+            let e = overlap_error(
+                spec,
+                &post.grid.fluid,
+                &profile.polygon(),
+                profile.x_window(),
+            )?;
+            tick();
+            Ok(e.error)
+        })
+        .collect::<Result<Vec<f64>, PostError>>()?;
+    let per_shift = reference.profiles.len();
+    Ok(shifts
+        .iter()
+        .zip(errors.chunks(per_shift))
+        .map(|(&shift, e)| ShiftPoint {
+            shift,
+            mean_error: e.iter().sum::<f64>() / e.len() as f64,
+        })
+        .collect())
+}
+
+/// Everything for profile `k`: error, fronts, and the output files.
+#[allow(clippy::too_many_arguments)]
+fn post_one_time(
+    source: &RunSource,
+    reference: &ReferenceSet,
+    profile: &Profile,
+    shift: f64,
+    params: SurfaceParams,
+    spec: &GridSpec,
+    opts: &PostOptions,
+    k: usize,
+    out_dir: &Path,
+) -> Result<TimeMetrics, PostError> {
+    let t_sim = profile.time - shift;
+    let (snap, interpolated) = state_at(source, t_sim)?;
+    let post: SnapshotPost = process_snapshot(&snap, &source.walls_at(t_sim), params, spec, true)?;
+    let e = overlap_error(
+        spec,
+        &post.grid.fluid,
+        &profile.polygon(),
+        profile.x_window(),
+    )?;
+    let eta = eta(&post.grid);
+    let (ex, ey): (Vec<f64>, Vec<f64>) = eta
+        .iter()
+        .enumerate()
+        .filter_map(|(i, h)| h.map(|h| (spec.x(i), h)))
+        .unzip();
+    let front_sim =
+        wetbed_reference::front_position(&ex, &ey, reference.depth, opts.front_threshold);
+    let front_exp = profile.front(reference.depth, opts.front_threshold);
+    output::write_surface(
+        &out_dir.join(format!("surface_{k:02}.csv")),
+        &free_surface_profile(&post.mesh),
+    )?;
+    output::write_eta(&out_dir.join(format!("eta_{k:02}.csv")), spec, &eta)?;
+    output::write_grid(&out_dir.join(format!("grid_{k:02}.parquet")), &post.grid)?;
+    let lines = streamlines(&post.grid, opts.seeds, crate::STREAMLINE_SEED);
+    output::write_streamlines(&out_dir.join(format!("streamlines_{k:02}.csv")), &lines)?;
+    Ok(TimeMetrics {
+        t_exp: profile.time,
+        t_sim,
+        error: e.error,
+        exp_nodes: e.exp_nodes,
+        mismatch_nodes: e.mismatch_nodes,
+        interpolated,
+        front_sim,
+        front_exp,
+    })
+}
