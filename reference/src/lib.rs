@@ -20,6 +20,8 @@
 //! (`spheric-d38`, `stoker`, `stoker:0.2,0.3`, or a path) into a
 //! [`ReferenceSet`].
 
+#![warn(missing_docs)]
+
 pub mod archive;
 pub mod builtin;
 pub mod error;

@@ -169,41 +169,38 @@ impl Stoker {
     /// h_l for x <= x_A, the fan on (x_A, x_B], h_m on (x_B, x_C], h_r beyond.
     /// For t <= 0, the initial step (h_l for x_rel <= 0).
     pub fn depth(&self, x_rel: f64, t: f64) -> f64 {
-        self.by_region(
-            x_rel,
-            t,
-            [self.h_l, 0.0, self.h_m(), self.h_r],
-            Self::fan_depth,
-        )
+        self.by_region(x_rel, t, [self.h_l, self.h_m(), self.h_r], Self::fan_depth)
     }
 
     /// Depth-averaged velocity u(x, t), m/s: 0 in the still reservoir and
     /// channel, (2/3)(c_l + x_rel/t) in the fan, u_m in the middle state.
     pub fn velocity(&self, x_rel: f64, t: f64) -> f64 {
-        self.by_region(x_rel, t, [0.0, 0.0, self.u_m(), 0.0], Self::fan_velocity)
+        self.by_region(x_rel, t, [0.0, self.u_m(), 0.0], Self::fan_velocity)
     }
 
-    /// Picks the value of the region x_rel lies in at time t: `uniform[0]`
-    /// (reservoir), the fan function, `uniform[2]` (middle), `uniform[3]`
-    /// (channel); `uniform[1]` is unused (the fan is not uniform).
+    /// The value of the region x_rel lies in at time t: `uniform` holds the
+    /// reservoir, middle-state and channel values, `fan` gives the
+    /// rarefaction's. One place decides the region boundaries, so depth and
+    /// velocity cannot disagree about them.
     fn by_region(
         &self,
         x_rel: f64,
         t: f64,
-        uniform: [f64; 4],
+        uniform: [f64; 3],
         fan: fn(&Self, f64, f64) -> f64,
     ) -> f64 {
+        let [reservoir, middle, channel] = uniform;
         if t <= 0.0 {
-            return if x_rel <= 0.0 { uniform[0] } else { uniform[3] };
+            return if x_rel <= 0.0 { reservoir } else { channel };
         }
         if x_rel <= self.x_a(t) {
-            uniform[0]
+            reservoir
         } else if x_rel <= self.x_b(t) {
             fan(self, x_rel, t)
         } else if x_rel <= self.x_c(t) {
-            uniform[2]
+            middle
         } else {
-            uniform[3]
+            channel
         }
     }
 
@@ -213,8 +210,16 @@ impl Stoker {
     /// at the bore (two points at x_C: h_m, then h_r). Points run
     /// downstream, so [`Profile::polygon`] is the region under h(x, t).
     /// `x_gate` is the dam position x0, m.
+    ///
+    /// # Panics
+    /// If the window is empty or `spacing` is not positive (a caller's bug:
+    /// these are constants, not user input).
     pub fn profile(&self, t: f64, x_gate: f64, window: (f64, f64), spacing: f64) -> Profile {
         let (lo, hi) = window;
+        assert!(
+            hi > lo && spacing > 0.0,
+            "Stoker profile over {window:?} every {spacing} m"
+        );
         let intervals = ((hi - lo) / spacing).ceil().max(1.0) as usize;
         let mut xs: Vec<f64> = (0..=intervals)
             .map(|i| lo + (hi - lo) * i as f64 / intervals as f64)
