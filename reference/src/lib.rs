@@ -19,6 +19,18 @@
 //! Entry point: [`resolve`] turns what a user types after `--reference`
 //! (`spheric-d38`, `stoker`, `stoker:0.2,0.3`, or a path) into a
 //! [`ReferenceSet`].
+//!
+//! ```
+//! use wetbed_reference::{DEFAULT_FRONT_THRESHOLD, fit_front_speed, resolve};
+//!
+//! let set = resolve("spheric-d38", 0.038).unwrap();
+//! let first = &set.profiles[0];
+//! assert_eq!((first.label.as_str(), first.time, first.len()), ("d38_1", 0.156, 43));
+//! // The water: the points in file order, closed down to the bed.
+//! assert_eq!(first.polygon().len(), 43 + 2);
+//! let fit = fit_front_speed(&set.front_track(DEFAULT_FRONT_THRESHOLD)).unwrap();
+//! assert!(fit.speed > 1.0 && fit.speed < 1.3, "{} m/s", fit.speed);
+//! ```
 
 #![warn(missing_docs)]
 
