@@ -10,7 +10,15 @@
 
 mod atomic;
 mod error;
+pub mod figure;
+pub mod figures;
+mod fonts;
+mod html;
+pub mod inputs;
+mod report;
+pub mod study;
 pub mod table;
 
 pub use error::ReportError;
+pub use report::{REPORT_DIR, ReportOptions, ReportSummary, write_report, write_report_with};
 pub use table::{StudyRow, read_study_table, write_study_table};

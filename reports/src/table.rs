@@ -286,10 +286,9 @@ impl<'a> ColumnReader<'a> {
 /// text is the string itself.
 fn text_param(text: &str) -> serde_json::Value {
     let trimmed = text.trim_start();
-    if trimmed.starts_with('[') || trimmed.starts_with('{') {
-        if let Ok(value) = serde_json::from_str(text) {
-            return value;
-        }
+    let looks_like_json = trimmed.starts_with('[') || trimmed.starts_with('{');
+    if looks_like_json && let Ok(value) = serde_json::from_str(text) {
+        return value;
     }
     serde_json::Value::String(text.to_owned())
 }

@@ -1,0 +1,278 @@
+//! Reading what a study left on disk: the table, each case's `run.json`
+//! (contract 2) and `post/` files (contract 4). Readers are tolerant of
+//! missing keys and files (a case without post files is drawn without
+//! them), but a file that exists and is malformed is an error naming it.
+
+use std::fs;
+use std::path::{Path, PathBuf};
+
+use polars::prelude::*;
+use serde::Deserialize;
+use serde::de::DeserializeOwned;
+
+use crate::ReportError;
+
+/// One reference time of `post/metrics.json`.
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(default)]
+pub struct TimeMetrics {
+    /// Experiment time of the profile, s.
+    pub t_exp: f64,
+    /// Simulation time compared with it (t_exp - shift), s.
+    pub t_sim: f64,
+    /// Overlap error (fraction), SPEC 5.6.
+    pub error: Option<f64>,
+    /// Grid nodes with water in the experiment.
+    pub exp_nodes: Option<u64>,
+    /// Grid nodes where experiment and simulation disagree.
+    pub mismatch_nodes: Option<u64>,
+    /// Whether the state was interpolated between dumps.
+    pub interpolated: Option<bool>,
+    /// Simulated front position, m.
+    pub front_sim: Option<f64>,
+    /// Experimental front position, m.
+    pub front_exp: Option<f64>,
+}
+
+/// The parts of `post/metrics.json` the report uses.
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(default)]
+pub struct CaseMetrics {
+    /// Mean overlap error (fraction).
+    pub mean_error: Option<f64>,
+    /// One entry per reference time.
+    pub per_time: Vec<TimeMetrics>,
+    /// Time shift between experiment and simulation, s.
+    pub shift: Option<f64>,
+    /// Grid spacing of the error count, m.
+    pub grid_spacing: Option<f64>,
+    /// Name of the reference the case was compared with.
+    pub reference: Option<String>,
+    /// The error window `[x0, x1, y0, y1]`, m.
+    pub window: Option<[f64; 4]>,
+}
+
+/// The parts of `run.json` the report uses.
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(default)]
+pub struct RunInfo {
+    /// The full case (every `CaseConfig` field).
+    pub case: serde_json::Map<String, serde_json::Value>,
+    /// Particle spacing, m.
+    pub d0: Option<f64>,
+    /// Initial smoothing length, m.
+    pub h0: Option<f64>,
+    /// `running`, `finished` or `failed`.
+    pub status: Option<String>,
+}
+
+impl RunInfo {
+    /// The channel depth of the case, m.
+    pub fn depth(&self) -> Option<f64> {
+        self.case.get("depth").and_then(serde_json::Value::as_f64)
+    }
+}
+
+/// Polylines, each a list of (x, y) points, m.
+pub type Polylines = Vec<Vec<(f64, f64)>>;
+
+/// A scalar field on the regular post-processing grid (x fastest).
+#[derive(Debug, Clone)]
+pub struct Grid {
+    /// Nodes per row.
+    pub nx: usize,
+    /// Rows.
+    pub ny: usize,
+    /// First node, m.
+    pub origin: (f64, f64),
+    /// Node spacing, m.
+    pub spacing: (f64, f64),
+    /// |v| per node, m/s; NaN where there is no fluid.
+    pub vmag: Vec<f64>,
+}
+
+/// Reads a JSON file into `T`; `Ok(None)` when it does not exist.
+pub fn read_json<T: DeserializeOwned>(path: &Path) -> Result<Option<T>, ReportError> {
+    let text = match fs::read_to_string(path) {
+        Ok(text) => text,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(None),
+        Err(e) => return Err(ReportError::io(path, e)),
+    };
+    serde_json::from_str(&text)
+        .map(Some)
+        .map_err(|e| ReportError::Json {
+            path: path.to_owned(),
+            line: e.line(),
+            column: e.column(),
+            message: e.to_string(),
+        })
+}
+
+/// A post file of reference time `k`: `post/<stem>_<k:02>.<ext>`.
+pub fn post_file(post_dir: &Path, stem: &str, k: usize, ext: &str) -> PathBuf {
+    post_dir.join(format!("{stem}_{k:02}.{ext}"))
+}
+
+/// Reads a table (CSV with a header, or Parquet by extension); `Ok(None)`
+/// when the file does not exist.
+fn read_table(path: &Path) -> Result<Option<DataFrame>, ReportError> {
+    if !path.exists() {
+        return Ok(None);
+    }
+    let frame = if path.extension().is_some_and(|e| e == "parquet") {
+        let file = fs::File::open(path).map_err(|e| ReportError::io(path, e))?;
+        ParquetReader::new(file).finish()
+    } else {
+        CsvReadOptions::default()
+            .with_has_header(true)
+            .try_into_reader_with_file_path(Some(path.to_owned()))
+            .and_then(|reader| reader.finish())
+    };
+    frame.map(Some).map_err(|e| ReportError::table(path, e))
+}
+
+/// Column `name` of `frame` as f64 (nulls as NaN); an error naming the file
+/// when the column is absent or not numeric.
+fn numbers(frame: &DataFrame, name: &str, path: &Path) -> Result<Vec<f64>, ReportError> {
+    let column = frame
+        .column(name)
+        .map_err(|_| ReportError::content(path, format!("expected a column `{name}`")))?;
+    let cast = column
+        .cast(&DataType::Float64)
+        .map_err(|e| ReportError::content(path, format!("column `{name}` is not numeric: {e}")))?;
+    let values = cast.f64().map_err(|e| ReportError::table(path, e))?;
+    Ok(values.iter().map(|v| v.unwrap_or(f64::NAN)).collect())
+}
+
+/// Splits points into polylines wherever `line` (a per-point polyline id)
+/// changes.
+fn split_by_id(ids: &[f64], points: Vec<(f64, f64)>) -> Polylines {
+    let mut lines: Polylines = Vec::new();
+    for (i, point) in points.into_iter().enumerate() {
+        if i == 0 || ids[i] != ids[i - 1] {
+            lines.push(Vec::new());
+        }
+        lines.last_mut().expect("a line was started").push(point);
+    }
+    lines
+}
+
+/// Reads `x`/`y` polylines from a CSV: with a `line` column, one polyline
+/// per id; without one, a single polyline (NaN rows break it when drawn).
+fn read_polylines(path: &Path, y_name: &str) -> Result<Option<Polylines>, ReportError> {
+    let Some(frame) = read_table(path)? else {
+        return Ok(None);
+    };
+    let x = numbers(&frame, "x", path)?;
+    let y = numbers(&frame, y_name, path)?;
+    let points: Vec<(f64, f64)> = x.into_iter().zip(y).collect();
+    if frame.column("line").is_ok() {
+        let ids = numbers(&frame, "line", path)?;
+        Ok(Some(split_by_id(&ids, points)))
+    } else {
+        Ok(Some(vec![points]))
+    }
+}
+
+/// The free surface of reference time `k`: the dummy nodes of
+/// `surface_kk.csv`, or else the `eta_kk.csv` profile; `None` when neither
+/// exists.
+pub fn read_surface(post_dir: &Path, k: usize) -> Result<Option<Polylines>, ReportError> {
+    if let Some(surface) = read_polylines(&post_file(post_dir, "surface", k, "csv"), "y")? {
+        return Ok(Some(surface));
+    }
+    read_polylines(&post_file(post_dir, "eta", k, "csv"), "eta")
+}
+
+/// The dummy nodes of reference time `k` as points (`surface_kk.csv`).
+pub fn read_dummies(post_dir: &Path, k: usize) -> Result<Option<Vec<(f64, f64)>>, ReportError> {
+    let lines = read_polylines(&post_file(post_dir, "surface", k, "csv"), "y")?;
+    Ok(lines.map(|l| l.into_iter().flatten().collect()))
+}
+
+/// The streamlines of reference time `k` (`streamlines_kk.csv`).
+pub fn read_streamlines(post_dir: &Path, k: usize) -> Result<Option<Polylines>, ReportError> {
+    read_polylines(&post_file(post_dir, "streamlines", k, "csv"), "y")
+}
+
+/// The |v| grid of reference time `k` (`grid_kk.parquet`): nodes one row
+/// each, x fastest; a node without fluid gets NaN whatever `vmag` says.
+pub fn read_grid(post_dir: &Path, k: usize) -> Result<Option<Grid>, ReportError> {
+    let path = post_file(post_dir, "grid", k, "parquet");
+    let Some(frame) = read_table(&path)? else {
+        return Ok(None);
+    };
+    let x = numbers(&frame, "x", &path)?;
+    let y = numbers(&frame, "y", &path)?;
+    let fluid = numbers(&frame, "fluid", &path)?;
+    let mut vmag = numbers(&frame, "vmag", &path)?;
+    for (v, f) in vmag.iter_mut().zip(&fluid) {
+        if *f != 1.0 {
+            *v = f64::NAN;
+        }
+    }
+    let nx = y.iter().take_while(|&&v| v == y[0]).count();
+    if x.is_empty() || nx == 0 || x.len() % nx != 0 {
+        return Err(ReportError::content(
+            &path,
+            "expected a full regular grid, one row per node with x fastest",
+        ));
+    }
+    let ny = x.len() / nx;
+    let dx = if nx > 1 { x[1] - x[0] } else { 1.0 };
+    let dy = if ny > 1 { y[nx] - y[0] } else { 1.0 };
+    Ok(Some(Grid {
+        nx,
+        ny,
+        origin: (x[0], y[0]),
+        spacing: (dx, dy),
+        vmag,
+    }))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn polylines_split_where_the_line_id_changes() {
+        let pts = vec![(0.0, 0.0), (1.0, 0.0), (2.0, 0.0)];
+        let lines = split_by_id(&[0.0, 0.0, 1.0], pts);
+        assert_eq!(lines, vec![vec![(0.0, 0.0), (1.0, 0.0)], vec![(2.0, 0.0)]]);
+    }
+
+    #[test]
+    fn eta_is_used_when_there_is_no_surface_file_and_empty_cells_are_nan() {
+        let dir = tempfile::tempdir().unwrap();
+        fs::write(
+            dir.path().join("eta_00.csv"),
+            "x,eta\n0.1,0.05\n0.2,\n0.3,0.04\n",
+        )
+        .unwrap();
+        let lines = read_surface(dir.path(), 0).unwrap().unwrap();
+        assert_eq!(lines.len(), 1);
+        assert!(lines[0][1].1.is_nan());
+        assert_eq!(lines[0][2], (0.3, 0.04));
+        assert!(read_surface(dir.path(), 1).unwrap().is_none());
+    }
+
+    #[test]
+    fn a_grid_file_with_a_missing_column_names_the_file_and_column() {
+        let dir = tempfile::tempdir().unwrap();
+        fs::write(dir.path().join("streamlines_00.csv"), "line,x\n0,1\n").unwrap();
+        let err = read_streamlines(dir.path(), 0).unwrap_err().to_string();
+        assert!(
+            err.contains("streamlines_00.csv") && err.contains("`y`"),
+            "{err}"
+        );
+    }
+
+    #[test]
+    fn malformed_json_reports_line_and_column() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("metrics.json");
+        fs::write(&path, "{\n  \"mean_error\": oops\n}").unwrap();
+        let err = read_json::<CaseMetrics>(&path).unwrap_err().to_string();
+        assert!(err.contains("metrics.json: line 2"), "{err}");
+    }
+}

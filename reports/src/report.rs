@@ -1,0 +1,276 @@
+//! `write_report`: draws every figure of a study and writes the page and
+//! `figures.json` into `STUDY_DIR/report/`.
+
+use std::collections::BTreeSet;
+use std::fs;
+use std::path::{Path, PathBuf};
+
+use serde::Serialize;
+
+use crate::ReportError;
+use crate::atomic::write_bytes_atomically;
+use crate::figure::{FigureFiles, render};
+use crate::figures::{
+    BuiltFigure, Fig9Numbers, FigureKind, case_figure, error_time_figure, field_figure, fig9_axes,
+    fig9_figure, fig9_numbers, front_time_figure, surface_figures,
+};
+use crate::html::{Drawn, Page};
+use crate::study::Study;
+
+/// Choices the user can make about the report.
+#[derive(Debug, Clone, Default)]
+pub struct ReportOptions {
+    /// Case of Figure 3; `None`: the one with the lowest mean error.
+    pub field_case: Option<String>,
+    /// Reference time (0-based) of Figure 3; `None`: the middle one.
+    pub field_time: Option<usize>,
+}
+
+/// What [`write_report`] wrote.
+#[derive(Debug, Clone, Serialize)]
+pub struct ReportSummary {
+    /// `STUDY_DIR/report/index.html`.
+    pub index: PathBuf,
+    /// `STUDY_DIR/report/figures.json`.
+    pub figures_json: PathBuf,
+    /// Number of figures drawn (each as PNG and SVG).
+    pub figures: usize,
+    /// Cases in the table.
+    pub cases: usize,
+    /// Cases that failed.
+    pub failed: usize,
+    /// The case with the lowest mean error.
+    pub best_case: Option<String>,
+    /// Things that could not be drawn, and why.
+    pub warnings: Vec<String>,
+}
+
+/// One entry of `figures.json`.
+#[derive(Debug, Serialize)]
+struct FigureEntry<'a> {
+    stem: &'a str,
+    title: &'a str,
+    kind: &'a FigureKind,
+    case_id: Option<&'a str>,
+    caption: &'a str,
+    #[serde(flatten)]
+    files: &'a FigureFiles,
+}
+
+/// `figures.json`: every figure and the numbers behind Figure 9.
+#[derive(Debug, Serialize)]
+struct FiguresJson<'a> {
+    format_version: u32,
+    best_case: Option<&'a str>,
+    shift: f64,
+    figures: Vec<FigureEntry<'a>>,
+    figure9: &'a [Fig9Numbers],
+    warnings: &'a [String],
+}
+
+/// Name of the report directory inside the study directory.
+pub const REPORT_DIR: &str = "report";
+/// Name of the figure directory inside the report directory.
+const FIGURE_DIR: &str = "figures";
+
+/// Writes the report of the study in `study_dir` with default choices.
+pub fn write_report(study_dir: &Path) -> Result<ReportSummary, ReportError> {
+    write_report_with(study_dir, &ReportOptions::default())
+}
+
+/// Writes `STUDY_DIR/report/index.html`, its figures (PNG and SVG, under
+/// `report/figures/`) and `report/figures.json`. A figure whose inputs are
+/// missing or malformed is left out and named in the summary's warnings;
+/// an unreadable study table or an unknown `field_case` is an error.
+pub fn write_report_with(
+    study_dir: &Path,
+    options: &ReportOptions,
+) -> Result<ReportSummary, ReportError> {
+    let mut study = Study::load(study_dir)?;
+    let report_dir = study_dir.join(REPORT_DIR);
+    let figure_dir = report_dir.join(FIGURE_DIR);
+    fs::create_dir_all(&figure_dir).map_err(|e| ReportError::io(&figure_dir, e))?;
+
+    let field_case = match &options.field_case {
+        Some(id) => Some(
+            study
+                .case(id)
+                .ok_or_else(|| unknown_case(&study, id))?
+                .row
+                .case_id
+                .clone(),
+        ),
+        None => study.best().map(|c| c.row.case_id.clone()),
+    };
+    let times = study.times().len();
+    if let Some(k) = options.field_time.filter(|&k| k >= times) {
+        return Err(ReportError::content(
+            study_dir.join("study.parquet"),
+            format!(
+                "reference time {k} does not exist: the study has {times} (0 to {})",
+                times.saturating_sub(1)
+            ),
+        ));
+    }
+    let field_time = options.field_time.unwrap_or(times / 2);
+
+    let mut warnings = Vec::new();
+    let numbers: Vec<Fig9Numbers> = fig9_axes(&study)
+        .iter()
+        .map(|a| fig9_numbers(&study, a))
+        .collect();
+    let fig9: Vec<BuiltFigure> = numbers.iter().map(|n| fig9_figure(&study, n)).collect();
+    let surfaces = kept(surface_figures(&study), &mut warnings).unwrap_or_default();
+    let field: Vec<BuiltFigure> = field_case
+        .as_deref()
+        .and_then(|id| study.case(id))
+        .and_then(|case| kept(field_figure(&study, case, field_time), &mut warnings).flatten())
+        .into_iter()
+        .collect();
+    let over_time = vec![error_time_figure(&study), front_time_figure(&study)];
+    let per_case: Vec<BuiltFigure> = study
+        .cases
+        .iter()
+        .filter(|c| c.row.is_ok())
+        .filter_map(|c| kept(case_figure(&study, c), &mut warnings))
+        .collect();
+
+    let fig9_drawn = draw_all(&fig9, &figure_dir)?;
+    let surfaces_drawn = draw_all(&surfaces, &figure_dir)?;
+    let field_drawn = draw_all(&field, &figure_dir)?;
+    let time_drawn = draw_all(&over_time, &figure_dir)?;
+    let case_drawn = draw_all(&per_case, &figure_dir)?;
+
+    study.warnings.extend(warnings);
+    let all: Vec<&Drawn> = fig9_drawn
+        .iter()
+        .chain(&surfaces_drawn)
+        .chain(&field_drawn)
+        .chain(&time_drawn)
+        .chain(&case_drawn)
+        .collect();
+    remove_stale_figures(&figure_dir, &all)?;
+
+    let mut page = Page::new(&study);
+    page.summary();
+    page.section("fig9", "Which parameters matter: mean error (Figure 9)", "Mean overlap error per EOS x viscosity pair, one chart per parameter that varies in the study.");
+    fig9_drawn.iter().for_each(|d| page.figure(d));
+    page.section(
+        "surfaces",
+        "Free surfaces against the experiment (Figures 5-8)",
+        "One panel per reference time.",
+    );
+    surfaces_drawn.iter().for_each(|d| page.figure(d));
+    if surfaces_drawn.is_empty() {
+        page.paragraph("No finished case has surface files.");
+    }
+    page.section(
+        "field",
+        "Velocity field and streamlines (Figure 3)",
+        "For the chosen case and time (`wetbed report --case ID --time K` picks others).",
+    );
+    field_drawn.iter().for_each(|d| page.figure(d));
+    if field_drawn.is_empty() {
+        page.paragraph("No grid file for the chosen case and time.");
+    }
+    page.section("time", "Error and front position against time", "");
+    time_drawn.iter().for_each(|d| page.figure(d));
+    page.section(
+        "cases",
+        "Cases by mean error",
+        "Lowest mean error first; failed cases last, with their reason.",
+    );
+    page.case_table();
+    for case in &study.cases {
+        let own: Vec<Drawn> = case_drawn
+            .iter()
+            .filter(|d| d.built.case_id.as_deref() == Some(case.row.case_id.as_str()))
+            .map(|d| Drawn {
+                built: d.built,
+                files: d.files.clone(),
+            })
+            .collect();
+        page.case_section(case, &own);
+    }
+    let index = report_dir.join("index.html");
+    write_bytes_atomically(&index, page.finish().as_bytes())?;
+
+    let best_case = study.best().map(|c| c.row.case_id.clone());
+    let listing = FiguresJson {
+        format_version: 1,
+        best_case: best_case.as_deref(),
+        shift: study.shift,
+        figures: all
+            .iter()
+            .map(|d| FigureEntry {
+                stem: &d.built.figure.stem,
+                title: &d.built.figure.title,
+                kind: &d.built.kind,
+                case_id: d.built.case_id.as_deref(),
+                caption: &d.built.caption,
+                files: &d.files,
+            })
+            .collect(),
+        figure9: &numbers,
+        warnings: &study.warnings,
+    };
+    let figures_json = report_dir.join("figures.json");
+    let text = serde_json::to_string_pretty(&listing).expect("figures.json is plain data");
+    write_bytes_atomically(&figures_json, text.as_bytes())?;
+    Ok(ReportSummary {
+        index,
+        figures_json,
+        figures: all.len(),
+        cases: study.cases.len(),
+        failed: study.cases.iter().filter(|c| !c.row.is_ok()).count(),
+        best_case,
+        warnings: study.warnings.clone(),
+    })
+}
+
+/// The value of a figure builder; its error becomes a warning.
+fn kept<T>(built: Result<T, ReportError>, warnings: &mut Vec<String>) -> Option<T> {
+    built.map_err(|e| warnings.push(e.to_string())).ok()
+}
+
+/// Draws every figure of `built` into `dir`.
+fn draw_all<'a>(built: &'a [BuiltFigure], dir: &Path) -> Result<Vec<Drawn<'a>>, ReportError> {
+    built
+        .iter()
+        .map(|b| render(&b.figure, dir).map(|files| Drawn { built: b, files }))
+        .collect()
+}
+
+/// The error for a Figure 3 case that is not in the study.
+fn unknown_case(study: &Study, id: &str) -> ReportError {
+    let known: Vec<&str> = study
+        .cases
+        .iter()
+        .take(5)
+        .map(|c| c.row.case_id.as_str())
+        .collect();
+    ReportError::content(
+        study.dir.join("study.parquet"),
+        format!(
+            "no case `{id}` in the study (cases include: {})",
+            known.join(", ")
+        ),
+    )
+}
+
+/// Removes figure files of earlier reports that this one did not draw.
+fn remove_stale_figures(dir: &Path, drawn: &[&Drawn]) -> Result<(), ReportError> {
+    let current: BTreeSet<&str> = drawn
+        .iter()
+        .flat_map(|d| [d.files.png.as_str(), d.files.svg.as_str()])
+        .collect();
+    let entries = fs::read_dir(dir).map_err(|e| ReportError::io(dir, e))?;
+    for entry in entries.flatten() {
+        let name = entry.file_name().to_string_lossy().into_owned();
+        let is_figure = name.ends_with(".png") || name.ends_with(".svg");
+        if is_figure && !current.contains(name.as_str()) {
+            fs::remove_file(entry.path()).map_err(|e| ReportError::io(entry.path(), e))?;
+        }
+    }
+    Ok(())
+}

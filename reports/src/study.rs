@@ -1,0 +1,256 @@
+//! The study as the report sees it: every case's row and files, the axes
+//! that vary, the EOS x viscosity pair of each case, and the reference.
+
+use std::cmp::Ordering;
+use std::path::{Path, PathBuf};
+
+use serde_json::Value;
+use wetbed_reference::ReferenceSet;
+
+use crate::ReportError;
+use crate::inputs::{CaseMetrics, RunInfo, read_json};
+use crate::table::{StudyRow, read_study_table};
+
+/// The parameters that make up the paper's "EOS x viscosity pair" (Table 2).
+pub const PAIR_PARAMS: [&str; 3] = ["eos", "q1", "q2"];
+/// The parameter the paper's Figures 5-8 are split by (Table 3).
+pub const RESOLUTION_PARAM: &str = "res";
+
+/// One case: its table row and what its directory holds.
+#[derive(Debug, Clone)]
+pub struct Case {
+    /// The row of the study table.
+    pub row: StudyRow,
+    /// `STUDY_DIR/cases/<id>/post`.
+    pub post_dir: PathBuf,
+    /// `post/metrics.json`, when present.
+    pub metrics: Option<CaseMetrics>,
+    /// `run.json`, when present.
+    pub run: Option<RunInfo>,
+}
+
+impl Case {
+    /// The case's label in the EOS x viscosity pairing, e.g.
+    /// `gruneisen q=(0.1, 0)`; the case id when the parameters are absent.
+    pub fn pair(&self) -> String {
+        let p = &self.row.params;
+        match (p.get("eos"), p.get("q1"), p.get("q2")) {
+            (Some(eos), Some(q1), Some(q2)) => {
+                format!(
+                    "{} q=({}, {})",
+                    value_text(eos),
+                    value_text(q1),
+                    value_text(q2)
+                )
+            }
+            _ => self.row.case_id.clone(),
+        }
+    }
+
+    /// The mean error, when the case finished.
+    pub fn mean_error(&self) -> Option<f64> {
+        self.row
+            .mean_error
+            .filter(|e| self.row.is_ok() && e.is_finite())
+    }
+
+    /// The value of parameter `name` as text ("" when absent).
+    pub fn param(&self, name: &str) -> String {
+        self.row
+            .params
+            .get(name)
+            .map(value_text)
+            .unwrap_or_default()
+    }
+}
+
+/// A parameter whose value differs between cases, with its values in order.
+#[derive(Debug, Clone)]
+pub struct Axis {
+    /// Parameter name.
+    pub name: String,
+    /// Its distinct values (numbers ascending, then text).
+    pub values: Vec<Value>,
+}
+
+/// Everything the report is drawn from.
+#[derive(Debug, Clone)]
+pub struct Study {
+    /// The study directory.
+    pub dir: PathBuf,
+    /// Cases sorted by mean error (failed and unscored last, then by id).
+    pub cases: Vec<Case>,
+    /// Parameters that vary, in name order.
+    pub axes: Vec<Axis>,
+    /// EOS x viscosity pairs present, in order.
+    pub pairs: Vec<String>,
+    /// The reference the cases were compared with, if it could be loaded.
+    pub reference: Option<ReferenceSet>,
+    /// Channel depth of the study, m.
+    pub depth: Option<f64>,
+    /// Time shift between experiment and simulation, s.
+    pub shift: f64,
+    /// Things the reader should know (a file that could not be used, ...).
+    pub warnings: Vec<String>,
+}
+
+/// A parameter value as shown to people: strings bare, numbers as JSON.
+pub fn value_text(value: &Value) -> String {
+    match value {
+        Value::String(s) => s.clone(),
+        other => other.to_string(),
+    }
+}
+
+/// Order of parameter values: numbers by value before any text.
+fn compare_values(a: &Value, b: &Value) -> Ordering {
+    match (a.as_f64(), b.as_f64()) {
+        (Some(x), Some(y)) => x.total_cmp(&y),
+        (Some(_), None) => Ordering::Less,
+        (None, Some(_)) => Ordering::Greater,
+        (None, None) => value_text(a).cmp(&value_text(b)),
+    }
+}
+
+/// Order of cases in the report: lowest mean error first, cases without one
+/// last, ties by id.
+fn compare_cases(a: &Case, b: &Case) -> Ordering {
+    let key = |c: &Case| c.mean_error().unwrap_or(f64::INFINITY);
+    key(a)
+        .total_cmp(&key(b))
+        .then_with(|| a.row.case_id.cmp(&b.row.case_id))
+}
+
+/// The value of a tolerant read; a malformed file becomes a warning.
+fn usable<T>(read: Result<Option<T>, ReportError>, warnings: &mut Vec<String>) -> Option<T> {
+    read.unwrap_or_else(|e| {
+        warnings.push(e.to_string());
+        None
+    })
+}
+
+/// The parameters whose values differ between `cases`.
+fn varying_axes(cases: &[Case]) -> Vec<Axis> {
+    let names: std::collections::BTreeSet<&String> =
+        cases.iter().flat_map(|c| c.row.params.keys()).collect();
+    names
+        .into_iter()
+        .filter_map(|name| {
+            let mut values: Vec<Value> = Vec::new();
+            for case in cases {
+                let v = case.row.params.get(name).cloned().unwrap_or(Value::Null);
+                if !values.contains(&v) {
+                    values.push(v);
+                }
+            }
+            values.sort_by(compare_values);
+            (values.len() > 1).then(|| Axis {
+                name: name.clone(),
+                values,
+            })
+        })
+        .collect()
+}
+
+impl Study {
+    /// Reads the study table and every case's `run.json` and `metrics.json`,
+    /// and resolves the reference named in the metrics.
+    pub fn load(dir: &Path) -> Result<Self, ReportError> {
+        let rows = read_study_table(dir)?;
+        let mut warnings = Vec::new();
+        let mut cases = Vec::with_capacity(rows.len());
+        for row in rows {
+            let case_dir = dir.join("cases").join(&row.case_id);
+            let metrics = read_json::<CaseMetrics>(&case_dir.join("post").join("metrics.json"));
+            let run = read_json::<RunInfo>(&case_dir.join("run.json"));
+            let metrics = usable(metrics, &mut warnings);
+            let run = usable(run, &mut warnings);
+            cases.push(Case {
+                post_dir: case_dir.join("post"),
+                row,
+                metrics,
+                run,
+            });
+        }
+        cases.sort_by(compare_cases);
+        let axes = varying_axes(&cases);
+        let mut pairs: Vec<String> = Vec::new();
+        for case in &cases {
+            if !pairs.contains(&case.pair()) {
+                pairs.push(case.pair());
+            }
+        }
+        pairs.sort();
+        let depth = cases
+            .iter()
+            .find_map(|c| c.run.as_ref().and_then(RunInfo::depth))
+            .or_else(|| {
+                cases
+                    .iter()
+                    .find_map(|c| c.row.params.get("depth")?.as_f64())
+            });
+        let metrics = cases.iter().find_map(|c| c.metrics.as_ref());
+        let shift = metrics.and_then(|m| m.shift).unwrap_or(0.0);
+        let reference = match (metrics.and_then(|m| m.reference.clone()), depth) {
+            (Some(name), Some(depth)) => wetbed_reference::resolve(&name, depth)
+                .map_err(|e| warnings.push(format!("reference `{name}`: {e}")))
+                .ok(),
+            _ => {
+                warnings.push(
+                    "no case names its reference and depth: figures show no experiment".into(),
+                );
+                None
+            }
+        };
+        Ok(Self {
+            dir: dir.to_owned(),
+            cases,
+            axes,
+            pairs,
+            reference,
+            depth,
+            shift,
+            warnings,
+        })
+    }
+
+    /// The axis called `name`, if it varies.
+    pub fn axis(&self, name: &str) -> Option<&Axis> {
+        self.axes.iter().find(|a| a.name == name)
+    }
+
+    /// The case with the lowest mean error.
+    pub fn best(&self) -> Option<&Case> {
+        self.cases.first().filter(|c| c.mean_error().is_some())
+    }
+
+    /// The case called `id`.
+    pub fn case(&self, id: &str) -> Option<&Case> {
+        self.cases.iter().find(|c| c.row.case_id == id)
+    }
+
+    /// Number of reference times (profiles).
+    pub fn times(&self) -> Vec<f64> {
+        if let Some(reference) = &self.reference {
+            return reference.times();
+        }
+        self.cases
+            .iter()
+            .map(|c| c.row.t_exp.clone())
+            .max_by_key(Vec::len)
+            .unwrap_or_default()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use serde_json::json;
+
+    #[test]
+    fn values_sort_numbers_first_by_value() {
+        let mut v = vec![json!("b"), json!(10), json!(2.5), json!("a")];
+        v.sort_by(compare_values);
+        assert_eq!(v, vec![json!(2.5), json!(10), json!("a"), json!("b")]);
+    }
+}
