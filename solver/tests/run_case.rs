@@ -1,0 +1,96 @@
+//! run_case end to end on small cases: dumps and run.json per contracts 2-3,
+//! a blow-up that keeps its dumps, and thread-count independence.
+
+use wetbed_solver::{
+    CaseConfig, EosKind, Geometry, NoProgress, RunManifest, RunStatus, Simulation, SolverError,
+    run_case,
+};
+
+/// The d = 38 mm case at res 2 (d0 = 19 mm, 320 particles), 0.05 s.
+fn small_case() -> CaseConfig {
+    CaseConfig {
+        depth: 0.038,
+        res: 2,
+        eos: EosKind::Morris,
+        c0: 12.1,
+        t_end: 0.05,
+        dump_every: 0.0,
+        at: vec![0.013, 0.03],
+        ..CaseConfig::default()
+    }
+}
+
+fn manifest(dir: &std::path::Path) -> RunManifest {
+    serde_json::from_str(&std::fs::read_to_string(dir.join("run.json")).unwrap()).unwrap()
+}
+
+#[test]
+fn finished_run_lists_exact_dump_times_and_is_a_case_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let case = small_case();
+    let summary = run_case(&case, dir.path(), &mut NoProgress).unwrap();
+    let m = manifest(dir.path());
+    assert_eq!(m.status, RunStatus::Finished);
+    let times: Vec<f64> = m.dumps.iter().map(|d| d.time).collect();
+    assert_eq!(times, vec![0.0, 0.013, 0.03, 0.05]);
+    assert_eq!(summary.dumps, m.dumps);
+    assert_eq!(m.particles.fluid, summary.particles.fluid);
+    for d in &m.dumps {
+        assert!(dir.path().join(&d.file).is_file(), "{}", d.file);
+    }
+    assert_eq!(
+        CaseConfig::from_path(&dir.path().join("run.json")).unwrap(),
+        case
+    );
+}
+
+#[test]
+fn blow_up_names_step_and_particle_and_keeps_dumps() {
+    let dir = tempfile::tempdir().unwrap();
+    // A density bound of 1e-6 is crossed within the first steps of the collapse.
+    let case = CaseConfig {
+        density_bound: 1e-6,
+        ..small_case()
+    };
+    let err = run_case(&case, dir.path(), &mut NoProgress).unwrap_err();
+    let SolverError::BlowUp { step, cause, .. } = &err else {
+        panic!("{err}")
+    };
+    assert!(*step >= 1 && cause.contains("density"), "{err}");
+    let m = manifest(dir.path());
+    assert_eq!(m.status, RunStatus::Failed);
+    assert!(m.failure.unwrap().contains("blow-up at step"));
+    assert_eq!(m.dumps.len(), 1);
+    assert!(dir.path().join("dumps/00000.parquet").is_file());
+}
+
+/// Bit-identical state after 100 steps with 1 and 2 rayon threads.
+#[test]
+fn results_do_not_depend_on_the_thread_count() {
+    let case = CaseConfig {
+        res: 4,
+        ..small_case()
+    };
+    let run = |threads: usize| {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        pool.install(|| {
+            let mut sim = Simulation::new(&case, &Geometry::dam_break(case.depth)).unwrap();
+            for _ in 0..100 {
+                sim.step(f64::INFINITY).unwrap();
+            }
+            let p = sim.particles();
+            (
+                p.id.clone(),
+                p.x.clone(),
+                p.y.clone(),
+                p.vx.clone(),
+                p.rho.clone(),
+                sim.time(),
+            )
+        })
+    };
+    assert_eq!(run(1), run(2));
+}
