@@ -12,8 +12,8 @@ use crate::study::{self, StudyRequest};
 #[command(after_help = "Example:
   wetbed demo --out demo    # then open demo/report/index.html
 
-Runs the `quick` matrix (the six EOS x viscosity cases at the coarsest
-resolution, reduced c0, d = 38 mm) against the shipped SPHERIC profiles,
+Runs the `quick` matrix (the six EOS x viscosity cases at res 4 and 5,
+reduced c0, d = 38 mm) against the shipped SPHERIC profiles,
 post-processes it and writes the report. Run again, it only redraws.")]
 pub struct DemoArgs {
     /// The study directory.
@@ -34,18 +34,15 @@ pub fn execute(args: DemoArgs) -> anyhow::Result<()> {
     let selection = study::select(&request)?;
     let done = study::run(&args.out, &selection, args.jobs, false)?;
     print!("{}", done.describe());
-    write_report(&args.out)?;
-    let index = args.out.join("report").join("index.html");
+    let report = wetbed_reports::write_report(&args.out)?;
+    for warning in &report.warnings {
+        eprintln!("warning: {warning}");
+    }
     println!(
-        "report: {} ({:.0} s in all)",
-        index.display(),
+        "report: {} ({} figures, {:.0} s in all)",
+        report.index.display(),
+        report.figures,
         start.elapsed().as_secs_f64()
     );
     Ok(())
-}
-
-/// Draws the report of the study in `out`.
-fn write_report(_out: &std::path::Path) -> anyhow::Result<()> {
-    // Gap: wetbed_reports::write_report has not landed yet.
-    anyhow::bail!("the report is not available yet (wetbed_reports::write_report)")
 }

@@ -167,9 +167,23 @@ impl Engine for WetbedEngine {
             .map_err(|e| e.to_string())
     }
 
-    fn post(&self, _dir: &Path, _bar: &ProgressBar) -> Result<(), String> {
-        // Gap: wetbed_postproc::post_run (ARCHITECTURE.md contract 4) has not landed yet.
-        Err("post-processing is not available yet (wetbed_postproc::post_run)".to_string())
+    fn post(&self, dir: &Path, bar: &ProgressBar) -> Result<(), String> {
+        bar.set_position(0);
+        let defaults = wetbed_postproc::PostOptions::default();
+        let options = wetbed_postproc::PostOptions {
+            reference: self.post.reference.clone(),
+            shift: wetbed_postproc::Shift::Fixed(self.post.shift),
+            grid: self.post.grid.unwrap_or(defaults.grid),
+            ..defaults
+        };
+        let progress = |done: usize, total: usize| {
+            bar.set_length(total.max(1) as u64);
+            bar.set_position(done as u64);
+            bar.set_message(format!("post {done}/{total}"));
+        };
+        wetbed_postproc::post_run(dir, &options, &progress)
+            .map(|_| ())
+            .map_err(|e| e.to_string())
     }
 }
 

@@ -309,22 +309,26 @@ fn paper(depth: f64, t_end: f64, reference: Option<&str>) -> Matrix {
     }
 }
 
-/// The demo's matrix: the six EOS x viscosity cases at the coarsest
-/// resolution with the reduced c0, against the shipped d = 38 mm profiles.
+/// The demo's matrix: the six EOS x viscosity cases at the two coarsest
+/// resolutions with the reduced c0, against the shipped d = 38 mm profiles.
+/// About a minute on 2 cores (measured; see the README).
 fn quick() -> Matrix {
     let c0 = (reduced_c0() * 10.0).round() / 10.0;
     let mut fixed = fixed_params(0.038, c0, 0.55);
-    fixed.insert("res".into(), Value::from(4));
     fixed.insert("wall_scale".into(), Value::from(1.0));
     fixed.insert("h".into(), Value::from("static"));
     Matrix {
         name: "quick".to_string(),
         description: format!(
-            "the six EOS x viscosity cases, res 4, c0 {c0} m/s (10 sqrt(g H)), depth 0.038 m, \
-             reference spheric-d38; the demo's matrix"
+            "the six EOS x viscosity cases at res 4 and 5, c0 {c0} m/s (10 sqrt(g H)), \
+             depth 0.038 m, end 0.55 s, reference spheric-d38; the demo's matrix"
         ),
         fixed,
-        axes: vec![eos_axis(), viscosity_axis()],
+        axes: vec![
+            eos_axis(),
+            viscosity_axis(),
+            Axis::scalar("res", "res", json_list(&[4, 5])),
+        ],
         reference: Some("spheric-d38".to_string()),
         shift: Some(0.043),
     }
@@ -575,8 +579,9 @@ mod tests {
             .into_iter()
             .map(|c| c.id)
             .collect();
-        assert_eq!(ids.len(), 6);
-        assert_eq!(ids[0], "gruneisen_q0.1-0");
+        // 3 EOS x 2 viscosity pairs x 2 resolutions; depth, c0, walls, h are fixed.
+        assert_eq!(ids.len(), 12);
+        assert_eq!(ids[0], "gruneisen_q0.1-0_res4");
         // 10 sqrt(9.81 * 0.15) = 12.128 m/s, rounded to 0.1 m/s.
         assert_eq!(quick.fixed["c0"], 12.1);
     }
