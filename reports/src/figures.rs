@@ -7,7 +7,8 @@ use wetbed_reference::{DEFAULT_FRONT_THRESHOLD, G, Stoker, X_GATE, front_positio
 
 use crate::ReportError;
 use crate::figure::{
-    Bar, BarGroup, BarPanel, FieldPanel, Figure, Layer, Panel, XyPanel, color_for,
+    Bar, BarGroup, BarPanel, FieldPanel, Figure, Layer, Panel, SCALE_BAR_WIDTH,
+    SeriesLabelPosition, XyPanel, color_for,
 };
 use crate::inputs::{read_dummies, read_grid, read_streamlines, read_surface};
 use crate::study::{Case, PAIR_PARAMS, RESOLUTION_PARAM, Study, value_text};
@@ -319,7 +320,8 @@ pub fn profile_figure(
             x_range,
             y_range,
             layers,
-            legend: k == 0,
+            legend: (k == 0).then_some(SeriesLabelPosition::UpperRight),
+            right_gutter: 0,
         }));
     }
     Ok(Figure {
@@ -471,7 +473,8 @@ pub fn field_figure(
                 radius: 2,
             },
         ],
-        legend: true,
+        legend: Some(SeriesLabelPosition::UpperRight),
+        right_gutter: SCALE_BAR_WIDTH,
     });
     let id = &case.row.case_id;
     Ok(Some(BuiltFigure {
@@ -491,29 +494,25 @@ pub fn field_figure(
     }))
 }
 
-/// One line per finished case, coloured by its pair (one legend entry per pair).
+/// One line per finished case, coloured by its pair, drawn pair by pair so
+/// the legend lists the pairs in order (one entry each).
 fn case_lines(study: &Study, series: impl Fn(&Case) -> Vec<(f64, f64)>) -> Vec<Layer> {
-    let mut labelled: Vec<String> = Vec::new();
-    study
-        .cases
-        .iter()
-        .filter(|c| c.row.is_ok())
-        .map(|case| {
-            let pair = case.pair();
-            let label = if labelled.contains(&pair) {
-                String::new()
-            } else {
-                pair.clone()
-            };
-            labelled.push(pair.clone());
-            Layer::Lines {
-                label,
+    let mut layers = Vec::new();
+    for pair in &study.pairs {
+        let of_pair = study
+            .cases
+            .iter()
+            .filter(|c| c.row.is_ok() && c.pair() == *pair);
+        for (i, case) in of_pair.enumerate() {
+            layers.push(Layer::Lines {
+                label: if i == 0 { pair.clone() } else { String::new() },
                 lines: vec![series(case)],
-                color: color_for(&pair, &study.pairs),
+                color: color_for(pair, &study.pairs),
                 width: 2,
-            }
-        })
-        .collect()
+            });
+        }
+    }
+    layers
 }
 
 /// Error against time for every case.
@@ -537,7 +536,8 @@ pub fn error_time_figure(study: &Study) -> BuiltFigure {
                 x_range: None,
                 y_range: None,
                 layers,
-                legend: true,
+                legend: Some(SeriesLabelPosition::UpperRight),
+                right_gutter: 0,
             })],
             columns: 1,
             panel_size: (1200, 600),
@@ -613,7 +613,8 @@ pub fn front_time_figure(study: &Study) -> BuiltFigure {
                 x_range: None,
                 y_range: None,
                 layers,
-                legend: true,
+                legend: Some(SeriesLabelPosition::LowerRight),
+                right_gutter: 0,
             })],
             columns: 1,
             panel_size: (1200, 600),

@@ -39,10 +39,21 @@ pub struct FieldPanel {
 }
 
 /// Width of the scale bar strip, pixels.
-const SCALE_BAR_WIDTH: u32 = 120;
+pub const SCALE_BAR_WIDTH: u32 = 120;
 /// At most this many cells per axis are drawn (coarser grids are drawn as
 /// they are; finer ones are sampled every k-th node so the SVG stays small).
-const MAX_CELLS_PER_AXIS: usize = 600;
+const MAX_CELLS_PER_AXIS: usize = 400;
+/// Colour levels of the map: neighbouring cells of one level in a row are
+/// drawn as one rectangle (fewer SVG elements, no visible banding).
+const COLOR_LEVELS: f64 = 64.0;
+
+/// Cells of one row with the same colour level, drawn as one rectangle.
+#[derive(Debug, Clone, PartialEq)]
+struct ColorRun {
+    lower_left: (f64, f64),
+    upper_right: (f64, f64),
+    color: RGBColor,
+}
 
 impl FieldPanel {
     /// The finite range of the values; (0, 1) when there is none.
@@ -69,6 +80,53 @@ impl FieldPanel {
             self.origin.0 + i as f64 * self.spacing.0,
             self.origin.1 + j as f64 * self.spacing.1,
         )
+    }
+
+    /// The colour level (0..=COLOR_LEVELS) of a finite value in `(lo, hi)`.
+    fn level(value: f64, (lo, hi): (f64, f64)) -> u32 {
+        (((value - lo) / (hi - lo)).clamp(0.0, 1.0) * COLOR_LEVELS).round() as u32
+    }
+
+    /// The map as rectangles: rows (every k-th when the grid is finer than
+    /// MAX_CELLS_PER_AXIS), consecutive cells of one colour level merged.
+    fn color_runs(&self, range: (f64, f64)) -> Vec<ColorRun> {
+        let stride_x = self.nx.div_ceil(MAX_CELLS_PER_AXIS).max(1);
+        let stride_y = self.ny.div_ceil(MAX_CELLS_PER_AXIS).max(1);
+        let hx = 0.5 * self.spacing.0 * stride_x as f64;
+        let hy = 0.5 * self.spacing.1 * stride_y as f64;
+        let mut runs = Vec::new();
+        for j in (0..self.ny).step_by(stride_y) {
+            let mut open: Option<(u32, usize, usize)> = None; // (level, first i, last i)
+            let close = |run: Option<(u32, usize, usize)>, runs: &mut Vec<ColorRun>| {
+                if let Some((level, first, last)) = run {
+                    let (x0, y) = self.node(first, j);
+                    let (x1, _) = self.node(last, j);
+                    let t = f64::from(level) / COLOR_LEVELS;
+                    runs.push(ColorRun {
+                        lower_left: (x0 - hx, y - hy),
+                        upper_right: (x1 + hx, y + hy),
+                        color: ViridisRGB.get_color(t as f32),
+                    });
+                }
+            };
+            for i in (0..self.nx).step_by(stride_x) {
+                let value = self
+                    .values
+                    .get(j * self.nx + i)
+                    .copied()
+                    .unwrap_or(f64::NAN);
+                let level = value.is_finite().then(|| Self::level(value, range));
+                match (open, level) {
+                    (Some((l, first, _)), Some(level)) if l == level => open = Some((l, first, i)),
+                    (_, level) => {
+                        close(open.take(), &mut runs);
+                        open = level.map(|level| (level, i, i));
+                    }
+                }
+            }
+            close(open, &mut runs);
+        }
+        runs
     }
 
     /// Draws the map and its scale bar into `area`.
@@ -106,24 +164,16 @@ impl FieldPanel {
             .draw()
             .map_err(err)?;
         let (lo, hi) = self.value_range();
-        let stride_x = self.nx.div_ceil(MAX_CELLS_PER_AXIS).max(1);
-        let stride_y = self.ny.div_ceil(MAX_CELLS_PER_AXIS).max(1);
-        let (hx, hy) = (
-            0.5 * self.spacing.0 * stride_x as f64,
-            0.5 * self.spacing.1 * stride_y as f64,
-        );
-        let cells = (0..self.ny).step_by(stride_y).flat_map(|j| {
-            (0..self.nx).step_by(stride_x).filter_map(move |i| {
-                let value = *self.values.get(j * self.nx + i)?;
-                value.is_finite().then(|| {
-                    let (cx, cy) = self.node(i, j);
-                    let color = ViridisRGB.get_color_normalized(value as f32, lo as f32, hi as f32);
-                    Rectangle::new([(cx - hx, cy - hy), (cx + hx, cy + hy)], color.filled())
-                })
-            })
-        });
+        let cells = self
+            .color_runs((lo, hi))
+            .into_iter()
+            .map(|run| Rectangle::new([run.lower_left, run.upper_right], run.color.filled()));
         chart.draw_series(cells).map_err(err)?;
-        draw_layers(&mut chart, &self.overlays, true)?;
+        draw_layers(
+            &mut chart,
+            &self.overlays,
+            Some(SeriesLabelPosition::UpperRight),
+        )?;
         self.draw_scale_bar(&bar_area, (lo, hi))
     }
 
@@ -159,5 +209,44 @@ impl FieldPanel {
         }))
         .map_err(err)?;
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn panel(values: Vec<f64>, nx: usize) -> FieldPanel {
+        FieldPanel {
+            caption: String::new(),
+            x_label: String::new(),
+            y_label: String::new(),
+            value_label: String::new(),
+            ny: values.len() / nx,
+            nx,
+            origin: (0.0, 0.0),
+            spacing: (1.0, 1.0),
+            values,
+            overlays: vec![],
+            x_range: None,
+            y_range: None,
+        }
+    }
+
+    #[test]
+    fn equal_neighbours_merge_and_no_fluid_breaks_a_run() {
+        // Row: 0, 0, NaN, 1, 1 on (0, 1): runs [-0.5, 1.5] level 0 and [2.5, 4.5] level 64.
+        let p = panel(vec![0.0, 0.0, f64::NAN, 1.0, 1.0], 5);
+        let runs = p.color_runs((0.0, 1.0));
+        assert_eq!(runs.len(), 2);
+        assert_eq!(
+            (runs[0].lower_left, runs[0].upper_right),
+            ((-0.5, -0.5), (1.5, 0.5))
+        );
+        assert_eq!(
+            (runs[1].lower_left, runs[1].upper_right),
+            ((2.5, -0.5), (4.5, 0.5))
+        );
+        assert_ne!(runs[0].color, runs[1].color);
     }
 }

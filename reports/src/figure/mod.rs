@@ -21,7 +21,8 @@ use crate::ReportError;
 use crate::atomic::write_bytes_atomically;
 
 pub use bars::{Bar, BarGroup, BarPanel};
-pub use field::FieldPanel;
+pub use field::{FieldPanel, SCALE_BAR_WIDTH};
+pub use plotters::chart::SeriesLabelPosition;
 pub use style::{color_for, series_color};
 pub use xy::{Layer, XyPanel};
 

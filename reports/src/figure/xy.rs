@@ -80,13 +80,20 @@ pub struct XyPanel {
     pub y_range: Option<(f64, f64)>,
     /// What is drawn.
     pub layers: Vec<Layer>,
-    /// Whether to draw the legend (upper right).
-    pub legend: bool,
+    /// Where to draw the legend; `None` draws none.
+    pub legend: Option<SeriesLabelPosition>,
+    /// Pixels left empty at the right, so the axes line up with a field
+    /// panel's scale bar above or below.
+    pub right_gutter: u32,
 }
 
-/// Splits a polyline at NaN points into finite pieces.
-fn finite_pieces(line: &[(f64, f64)]) -> Vec<Vec<(f64, f64)>> {
-    line.split(|p| !(p.0.is_finite() && p.1.is_finite()))
+/// Splits a polyline into the pieces whose points are `visible` (NaN
+/// points are never visible, so they break a line too).
+fn visible_pieces(
+    line: &[(f64, f64)],
+    visible: impl Fn(&(f64, f64)) -> bool,
+) -> Vec<Vec<(f64, f64)>> {
+    line.split(|p| !visible(p))
         .filter(|piece| !piece.is_empty())
         .map(<[_]>::to_vec)
         .collect()
@@ -127,7 +134,9 @@ impl XyPanel {
     ) -> Result<(), String> {
         let err = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
         let (x, y) = self.ranges();
-        let mut chart = ChartBuilder::on(area)
+        let (width, _) = area.dim_in_pixel();
+        let (area, _) = area.split_horizontally(width.saturating_sub(self.right_gutter));
+        let mut chart = ChartBuilder::on(&area)
             .caption(&self.caption, style::caption_font())
             .margin(12)
             .x_label_area_size(48)
@@ -143,7 +152,7 @@ impl XyPanel {
             .light_line_style(RGBColor(235, 235, 235))
             .draw()
             .map_err(err)?;
-        draw_layers(&mut chart, &self.layers, self.legend)
+        draw_layers(&mut chart, &self.layers, self.legend.clone())
     }
 }
 
@@ -155,9 +164,15 @@ pub(super) type XyChart<'a, DB> = ChartContext<'a, DB, Cartesian2d<RangedCoordf6
 pub(super) fn draw_layers<'a, DB: DrawingBackend + 'a>(
     chart: &mut XyChart<'a, DB>,
     layers: &[Layer],
-    legend: bool,
+    legend: Option<SeriesLabelPosition>,
 ) -> Result<(), String> {
     let err = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
+    // plotters clips to the panel, not to the axes: leave out what is outside.
+    let (xs, ys) = (
+        chart.plotting_area().get_x_range(),
+        chart.plotting_area().get_y_range(),
+    );
+    let visible = |p: &(f64, f64)| xs.contains(&p.0) && ys.contains(&p.1);
     for layer in layers {
         let legend_color = match layer {
             Layer::Lines { color, .. }
@@ -172,7 +187,10 @@ pub(super) fn draw_layers<'a, DB: DrawingBackend + 'a>(
                 ..
             } => {
                 let style = ShapeStyle::from(color).stroke_width(*width);
-                let pieces: Vec<_> = lines.iter().flat_map(|l| finite_pieces(l)).collect();
+                let pieces: Vec<_> = lines
+                    .iter()
+                    .flat_map(|l| visible_pieces(l, visible))
+                    .collect();
                 chart
                     .draw_series(
                         pieces
@@ -190,7 +208,7 @@ pub(super) fn draw_layers<'a, DB: DrawingBackend + 'a>(
                 .draw_series(
                     points
                         .iter()
-                        .filter(|p| p.0.is_finite() && p.1.is_finite())
+                        .filter(|p| visible(p))
                         .map(|p| Circle::new(*p, *radius, color.filled())),
                 )
                 .map_err(err)?,
@@ -213,10 +231,10 @@ pub(super) fn draw_layers<'a, DB: DrawingBackend + 'a>(
             });
         }
     }
-    if legend && layers.iter().any(|l| !l.label().is_empty()) {
+    if let Some(position) = legend.filter(|_| layers.iter().any(|l| !l.label().is_empty())) {
         chart
             .configure_series_labels()
-            .position(SeriesLabelPosition::UpperRight)
+            .position(position)
             .background_style(WHITE.mix(0.85))
             .border_style(RGBColor(160, 160, 160))
             .label_font(style::label_font())
@@ -239,8 +257,9 @@ mod tests {
             (2.0, 2.0),
             (f64::NAN, f64::NAN),
         ];
+        let finite = |p: &(f64, f64)| p.0.is_finite() && p.1.is_finite();
         assert_eq!(
-            finite_pieces(&line),
+            visible_pieces(&line, finite),
             vec![vec![(0.0, 0.0), (1.0, 1.0)], vec![(2.0, 2.0)]]
         );
     }
