@@ -30,7 +30,7 @@
 //! The fluid-triangle rule (a triangle is fluid when its centroid lies
 //! within 1.15 ARC radii of the particle behind one of its corners):
 //!
-#![doc = concat!("![the fluid-triangle rule](data:image/svg+xml;base64,", include_str!("../docs/fluid-triangle-rule.svg.b64"), ")")]
+#![doc = include_str!("../docs/fluid-triangle-rule.svg")]
 //!
 //! (`docs/fluid-triangle-rule.svg`, drawn from a real triangulation by
 //! `cargo run --release -p wetbed-postproc --example triangle_rule_figure`.)

@@ -28,7 +28,7 @@ pub fn read_wetbed_dump(path: &Path) -> Result<Snapshot, PostError> {
     let (x, y, vx, vy, p, rho) = (f("x")?, f("y")?, f("vx")?, f("vy")?, f("p")?, f("rho")?);
     let fluid: Vec<usize> = (0..kind.len()).filter(|&i| kind[i] == FLUID).collect();
     let pick = |v: &[f64]| fluid.iter().map(|&i| v[i]).collect::<Vec<f64>>();
-    Ok(Snapshot {
+    let snap = Snapshot {
         time: f64::NAN,
         id: fluid.iter().map(|&i| id[i]).collect(),
         x: pick(&x),
@@ -37,7 +37,9 @@ pub fn read_wetbed_dump(path: &Path) -> Result<Snapshot, PostError> {
         vy: pick(&vy),
         p: pick(&p),
         rho: pick(&rho),
-    })
+    };
+    snap.validate(path)?;
+    Ok(snap)
 }
 
 /// One column cast to `dtype`, without nulls, as a Vec.
@@ -71,7 +73,10 @@ fn column<T>(
         .enumerate()
         .map(|(row, v)| {
             v.ok_or_else(|| {
-                PostError::input(path, format!("column `{name}`, row {}: null", row + 1))
+                PostError::input(
+                    path,
+                    format!("column `{name}`, row {}: missing or not a number", row + 1),
+                )
             })
         })
         .collect()

@@ -219,7 +219,7 @@ fn parse_rows<'a>(
         ));
     }
     let [x, y, vx, vy, p, rho] = columns;
-    Ok(Snapshot {
+    let snap = Snapshot {
         time: f64::NAN,
         id: ids,
         x,
@@ -228,5 +228,7 @@ fn parse_rows<'a>(
         vy,
         p,
         rho,
-    })
+    };
+    snap.validate(path)?;
+    Ok(snap)
 }

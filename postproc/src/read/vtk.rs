@@ -69,6 +69,7 @@ pub fn read_vtk_dump(path: &Path, map: &ColumnMap) -> Result<Snapshot, PostError
         p: filter(optional(&map.p)?),
         rho: filter(optional(&map.rho)?),
     };
+    snap.validate(path)?;
     Ok(snap)
 }
 

@@ -1,0 +1,59 @@
+//! insta snapshots of eta(x) at fixed stations, rounded to 0.1 mm, for a
+//! real wetbed dump and the same state as a foreign (DualSPHysics) CSV.
+
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+use wetbed_postproc::read::{RunSource, SourceOptions, read_dualsphysics_csv};
+use wetbed_postproc::{GridSpec, Snapshot, SurfaceParams, Walls, eta, process_snapshot};
+
+fn fixture(rel: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/fixtures")
+        .join(rel)
+}
+
+/// d0 of the fixture run (res 4 at d = 0.038 m).
+const D0: f64 = 0.0095;
+
+/// eta at x = 0.05, 0.10, ..., 1.00 m on a 1 mm grid, in mm to 0.1 mm.
+fn eta_table(snap: &Snapshot, walls: &Walls) -> String {
+    let spec = GridSpec::from_window([0.0, 2.0, 0.0, 0.2], 0.001).unwrap();
+    let params = SurfaceParams::for_spacing(D0, None, None).unwrap();
+    let post = process_snapshot(snap, walls, params, &spec, false).unwrap();
+    let eta = eta(&post.grid);
+    let mut table = String::from("x [m]  eta [mm]\n");
+    for station in 1..=20 {
+        let i = station * 50; // 50 columns of 1 mm = 0.05 m
+        let cell = eta[i].map_or("-".to_string(), |h| format!("{:.1}", h * 1e3));
+        writeln!(table, "{:.2}  {cell}", spec.x(i)).unwrap();
+    }
+    table
+}
+
+/// The real dump at t = 0.176 s (the 0.219 s SPHERIC time minus the
+/// shift), walls and gate from its run.json. Reviewed: the column near the
+/// back wall has dropped to 143 mm, the surface falls through 106 mm at
+/// x = 0.35 and 85 mm past the gate to the bore (75 mm at 0.50 m, 54 mm at
+/// 0.55 m), and the undisturbed channel reads 42 mm: its top particle row
+/// at 3.5 d0 = 33.25 mm plus the ARC radius d0 = 9.5 mm is 42.75 mm, and
+/// eta is the highest 1 mm grid node below that. (The fluid region reaches
+/// r past the top particle centres, i.e. d0/2 above the lattice's physical
+/// surface at the default r = d0; eta is whole millimetres because it is a
+/// grid node.)
+#[test]
+fn eta_of_a_wetbed_dump() {
+    let run = RunSource::open(&fixture("wetbed-d38-res4"), &SourceOptions::default()).unwrap();
+    let k = run.dumps.iter().position(|d| d.time == 0.176).unwrap();
+    let snap = run.load(k).unwrap();
+    insta::assert_snapshot!(eta_table(&snap, &run.walls_at(0.176)));
+}
+
+/// The same state written as a DualSPHysics PartVTK CSV, with the walls
+/// `--tank 0,2` gives: the same eta to 0.1 mm (the gate is above the
+/// water at this time, so its absence changes nothing).
+#[test]
+fn eta_of_a_foreign_csv_dump() {
+    let (_, snap) = read_dualsphysics_csv(&fixture("dualsphysics/partfluid_0005.csv")).unwrap();
+    let table = eta_table(&snap, &Walls::tank(0.0, 2.0, 0.5));
+    insta::assert_snapshot!(table);
+}
