@@ -22,7 +22,8 @@ use crate::study::Study;
 pub struct ReportOptions {
     /// Case of Figure 3; `None`: the one with the lowest mean error.
     pub field_case: Option<String>,
-    /// Reference time (0-based) of Figure 3; `None`: the middle one.
+    /// Reference time of Figure 3, 0-based (the page numbers them from 1);
+    /// `None`: the middle one.
     pub field_time: Option<usize>,
 }
 
@@ -107,8 +108,8 @@ pub fn write_report_with(
         return Err(ReportError::content(
             study_dir.join("study.parquet"),
             format!(
-                "reference time {k} does not exist: the study has {times} (0 to {})",
-                times.saturating_sub(1)
+                "there is no reference time number {}: the study has {times} (numbered 1 to {times})",
+                k + 1
             ),
         ));
     }
