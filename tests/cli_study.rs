@@ -30,7 +30,10 @@ fn stdout_lines(output: &Output) -> Vec<String> {
 fn dry_run(extra: &[&str]) -> Vec<String> {
     let mut args = vec!["study", "--matrix", "paper", "--dry-run"];
     args.extend_from_slice(extra);
-    stdout_lines(&wetbed(&args))
+    let output = wetbed(&args);
+    // Nothing but the ids: no progress, no summary.
+    assert_eq!(String::from_utf8_lossy(&output.stderr), "");
+    stdout_lines(&output)
 }
 
 #[test]
@@ -82,6 +85,16 @@ fn an_unknown_filter_key_is_bad_input_and_lists_the_axes() {
         err.contains("`colour` is not an axis of matrix `paper`; its axes are eos, q (q1, q2), res, wall_scale, h"),
         "{err}"
     );
+}
+
+#[test]
+fn a_study_without_out_or_with_a_bad_shard_is_bad_input() {
+    let out = wetbed(&["study", "--matrix", "quick"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--out STUDY_DIR is needed"));
+    let out = wetbed(&["study", "--matrix", "quick", "--shard", "4/3", "--dry-run"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("1 <= K <= N"));
 }
 
 #[test]

@@ -82,6 +82,24 @@ pub struct CaseOutcome {
     pub failure: Option<String>,
 }
 
+impl CaseOutcome {
+    /// One line for the log: `morris_q1-1: ran, ok (12.3 s)`.
+    fn log_line(&self, seconds: f64) -> String {
+        let action = match self.action {
+            Action::Skipped => "already complete",
+            Action::SkippedFailed => "failed before, not retried",
+            Action::Ran => "ran",
+            Action::Posted => "post-processed",
+        };
+        let status = match (&self.status, &self.failure) {
+            (CaseStatus::Failed, Some(why)) => format!("FAILED: {why}"),
+            (CaseStatus::Failed, None) => "FAILED".to_string(),
+            (CaseStatus::Ok, _) => "ok".to_string(),
+        };
+        format!("{}: {action}, {status} ({seconds:.1} s)", self.id)
+    }
+}
+
 /// Counts of a study run, printed as JSON by `wetbed study --json`.
 #[derive(Clone, Debug, Default, PartialEq, Serialize)]
 pub struct Summary {
@@ -162,11 +180,13 @@ pub fn run_cases(
             let bar = progress.insert_before(&study_bar, ProgressBar::new(1000));
             bar.set_style(bar_style("{prefix:>12} [{bar:30}] {msg}"));
             bar.set_prefix(short(&case.id));
+            let started = std::time::Instant::now();
             let outcome = pool.install(|| complete_case(study, case, engine, retry_failed, &bar));
             bar.finish_and_clear();
             progress.remove(&bar);
             let outcome = outcome?;
             study_bar.inc(1);
+            log_line(progress, &outcome.log_line(started.elapsed().as_secs_f64()));
             if outcome.status == CaseStatus::Failed {
                 study_bar.set_message(format!("({} failed)", failed_so_far(&outcomes) + 1));
             }
@@ -187,6 +207,16 @@ pub fn run_cases(
         .into_iter()
         .map(|o| o.expect("every case ran"))
         .collect())
+}
+
+/// Prints a line above the bars, or on stderr when there are no bars (a
+/// batch job's log), so every finished case leaves a trace.
+fn log_line(progress: &MultiProgress, line: &str) {
+    if progress.is_hidden() {
+        eprintln!("{line}");
+    } else {
+        let _ = progress.println(line);
+    }
 }
 
 fn failed_so_far(outcomes: &Mutex<Vec<Option<CaseOutcome>>>) -> usize {
