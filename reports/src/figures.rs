@@ -488,7 +488,7 @@ pub fn field_figure(
         kind: FigureKind::Field,
         case_id: Some(id.clone()),
         caption: format!(
-            "Left/top: |v| on the post-processing grid (white: no fluid) with the experimental points (red). Below: the dummy nodes (red) that form the free surface and the streamlines (blue). Case {id}, reference time {}.",
+            "Top: |v| on the post-processing grid (white: no fluid) with the experimental points (red). Below: the dummy nodes (red) that form the free surface and the streamlines (blue). Case {id}, reference time {}.",
             k + 1
         ),
     }))

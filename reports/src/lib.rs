@@ -7,6 +7,15 @@
 //! It reads what `wetbed post` wrote (contract 4 of ARCHITECTURE.md) and the
 //! reference data; it never runs a simulation, never post-processes a dump
 //! and never decides which cases a study holds.
+//!
+//! Entry points: [`write_study_table`] / [`read_study_table`] for the study
+//! runner, [`write_report`] (or [`write_report_with`] to pick the case and
+//! time of Figure 3) for `wetbed report` and `wetbed demo`. Every figure is
+//! a [`figure::Figure`] (a grid of x-y, bar or field panels) built by a
+//! function of [`figures`] and drawn by [`figure::render`]; Figure 9 accepts
+//! an uncertainty interval per bar ([`figures::Fig9Bar::low`]/`high`).
+
+#![warn(missing_docs)]
 
 mod atomic;
 mod error;
