@@ -35,7 +35,8 @@ impl GridSpec {
     /// at or beyond x1 and y1, so the window is always covered.
     pub fn from_window(window: [f64; 4], spacing: f64) -> Result<Self, PostError> {
         let [x0, x1, y0, y1] = window;
-        if !(spacing > 0.0) || !(x1 > x0) || !(y1 > y0) || window.iter().any(|v| !v.is_finite()) {
+        let ok = spacing > 0.0 && x1 > x0 && y1 > y0 && window.iter().all(|v| v.is_finite());
+        if !ok {
             return Err(PostError::Invalid(format!(
                 "grid: need a positive spacing and a window x0 < x1, y0 < y1, got spacing {spacing} m and window {window:?}"
             )));
@@ -55,7 +56,8 @@ impl GridSpec {
     /// (m), the first and last nodes on its edges.
     pub fn with_counts(window: [f64; 4], nx: usize, ny: usize) -> Result<Self, PostError> {
         let [x0, x1, y0, y1] = window;
-        if nx < 2 || ny < 2 || !(x1 > x0) || !(y1 > y0) {
+        let ok = nx >= 2 && ny >= 2 && x1 > x0 && y1 > y0;
+        if !ok {
             return Err(PostError::Invalid(format!(
                 "grid: need at least 2 x 2 nodes over a window x0 < x1, y0 < y1, got {nx} x {ny} over {window:?}"
             )));

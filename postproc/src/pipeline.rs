@@ -124,7 +124,8 @@ pub struct TimeMetrics {
     /// True when no dump was at t_sim and the particles were interpolated
     /// linearly in time between the two nearest dumps.
     pub interpolated: bool,
-    /// Bore front of the simulation (from eta(x)), m.
+    /// Bore front of the simulation (from eta(x)), m; `None` when eta never
+    /// exceeds depth + threshold or the front has left the grid window.
     pub front_sim: Option<f64>,
     /// Bore front of the experiment, m.
     pub front_exp: Option<f64>,
@@ -206,8 +207,8 @@ pub fn post_run(
         None => wetbed_reference::resolve_spec(&opts.reference, None),
     }
     .map_err(|e| PostError::Reference(e.to_string()))?;
-    let shifts = opts.shift.candidates()?;
     let times: Vec<f64> = reference.times();
+    let shifts = feasible_shifts(&opts.shift, &source, &times)?;
     let total = shifts.len() * times.len() * usize::from(shifts.len() > 1) + times.len();
     let done = AtomicUsize::new(0);
     let tick = || progress(done.fetch_add(1, Ordering::Relaxed) + 1, total);
@@ -266,6 +267,38 @@ pub fn post_run(
     }
     output::write_json(&out_dir.join("metrics.json"), &metrics)?;
     Ok(metrics)
+}
+
+/// The candidate shifts; for a scan, only those that keep every compared
+/// time t_exp - shift within the run's dumps (a fixed shift is checked
+/// later, with a message naming the time).
+fn feasible_shifts(
+    shift: &Shift,
+    source: &RunSource,
+    times: &[f64],
+) -> Result<Vec<f64>, PostError> {
+    let all = shift.candidates()?;
+    if matches!(shift, Shift::Fixed(_)) {
+        return Ok(all);
+    }
+    let (first, last) = (
+        source.dumps[0].time,
+        source.dumps[source.dumps.len() - 1].time,
+    );
+    let fits = |s: &f64| {
+        times
+            .iter()
+            .all(|t| t - s >= first - TIME_TOLERANCE && t - s <= last + TIME_TOLERANCE)
+    };
+    let feasible: Vec<f64> = all.iter().copied().filter(fits).collect();
+    if feasible.is_empty() {
+        return Err(PostError::Invalid(format!(
+            "--shift auto: no shift in {:.3} .. {:.3} s keeps every t_exp - shift within the run's dumps ({first:.3} .. {last:.3} s)",
+            all[0],
+            all[all.len() - 1]
+        )));
+    }
+    Ok(feasible)
 }
 
 /// The grid window: the reference's x window; y from 0 to the highest
@@ -386,8 +419,11 @@ fn post_one_time(
         .enumerate()
         .filter_map(|(i, h)| h.map(|h| (spec.x(i), h)))
         .unzip();
+    // A front at the window's last column has left the window: unknown, as
+    // wetbed_reference does for profiles.
     let front_sim =
-        wetbed_reference::front_position(&ex, &ey, reference.depth, opts.front_threshold);
+        wetbed_reference::front_position(&ex, &ey, reference.depth, opts.front_threshold)
+            .filter(|&x| x < spec.x(spec.nx - 1) - 0.5 * spec.dx);
     let front_exp = profile.front(reference.depth, opts.front_threshold);
     output::write_surface(
         &out_dir.join(format!("surface_{k:02}.csv")),

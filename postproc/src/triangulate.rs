@@ -212,14 +212,14 @@ impl FluidMesh {
             .filter(|f| self.fluid[f.fix().index()])
         {
             for edge in face.adjacent_edges() {
-                if let Some(other) = edge.rev().face().as_inner() {
-                    if self.fluid[other.fix().index()] {
-                        let (a, b) = (
-                            root(&mut parent, face.fix().index()),
-                            root(&mut parent, other.fix().index()),
-                        );
-                        parent[a] = b;
-                    }
+                if let Some(other) = edge.rev().face().as_inner()
+                    && self.fluid[other.fix().index()]
+                {
+                    let (a, b) = (
+                        root(&mut parent, face.fix().index()),
+                        root(&mut parent, other.fix().index()),
+                    );
+                    parent[a] = b;
                 }
             }
         }

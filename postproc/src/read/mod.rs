@@ -96,7 +96,7 @@ impl RunSource {
             format => Self::open_foreign(dir, format, opts.times.as_deref())?,
         };
         if let Some((x0, x1)) = opts.tank {
-            if !(x1 > x0) {
+            if x1 <= x0 || x1.is_nan() || x0.is_nan() {
                 return Err(PostError::Invalid(format!(
                     "--tank {x0},{x1}: need X0 < X1"
                 )));

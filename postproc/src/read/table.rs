@@ -182,10 +182,10 @@ fn parse_rows<'a>(
                 )
             })
         };
-        if let Some(k) = kind_col {
-            if !map.fluid.contains(&number(k)?) {
-                continue;
-            }
+        if let Some(k) = kind_col
+            && !map.fluid.contains(&number(k)?)
+        {
+            continue;
         }
         for (slot, column) in slots.iter().zip(columns.iter_mut()) {
             column.push(match slot {
