@@ -17,8 +17,8 @@ use serde_json::Value;
 use super::matrix::{Matrix, Params};
 use super::runner::Engine;
 
-/// The paper's time shift t_exp - t_sim, s (section 2.4).
-pub const DEFAULT_SHIFT: f64 = 0.043;
+/// The paper's time shift t_exp - t_sim, s (section 2.4), post's default.
+pub use wetbed_postproc::DEFAULT_SHIFT;
 
 /// Dump times are rounded to whole microseconds (so that 0.593 - 0.043 is 0.55).
 const MICROSECONDS_PER_S: f64 = 1e6;
