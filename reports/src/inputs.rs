@@ -174,12 +174,44 @@ fn read_polylines(path: &Path, y_name: &str) -> Result<Option<Polylines>, Report
     }
 }
 
+/// A step this many times the median step starts a new polyline.
+const GAP_FACTOR: f64 = 4.0;
+
+/// Splits polylines where a step is longer than [`GAP_FACTOR`] times the
+/// median step: the dummy nodes of separate surface pieces (a drop, the far
+/// side of a cavity) follow each other in the file but are not one curve.
+pub fn break_at_gaps(lines: Polylines) -> Polylines {
+    let step = |a: &(f64, f64), b: &(f64, f64)| (b.0 - a.0).hypot(b.1 - a.1);
+    let mut steps: Vec<f64> = lines
+        .iter()
+        .flat_map(|l| l.windows(2).map(|w| step(&w[0], &w[1])))
+        .filter(|s| s.is_finite())
+        .collect();
+    if steps.is_empty() {
+        return lines;
+    }
+    steps.sort_by(f64::total_cmp);
+    let limit = GAP_FACTOR * steps[steps.len() / 2];
+    let mut pieces = Vec::new();
+    for line in lines {
+        let mut piece: Vec<(f64, f64)> = Vec::new();
+        for point in line {
+            if piece.last().is_some_and(|last| step(last, &point) > limit) {
+                pieces.push(std::mem::take(&mut piece));
+            }
+            piece.push(point);
+        }
+        pieces.push(piece);
+    }
+    pieces
+}
+
 /// The free surface of reference time `k`: the dummy nodes of
-/// `surface_kk.csv`, or else the `eta_kk.csv` profile; `None` when neither
-/// exists.
+/// `surface_kk.csv` (broken at gaps, see [`break_at_gaps`]), or else the
+/// `eta_kk.csv` profile; `None` when neither exists.
 pub fn read_surface(post_dir: &Path, k: usize) -> Result<Option<Polylines>, ReportError> {
     if let Some(surface) = read_polylines(&post_file(post_dir, "surface", k, "csv"), "y")? {
-        return Ok(Some(surface));
+        return Ok(Some(break_at_gaps(surface)));
     }
     read_polylines(&post_file(post_dir, "eta", k, "csv"), "eta")
 }
@@ -233,6 +265,20 @@ pub fn read_grid(post_dir: &Path, k: usize) -> Result<Option<Grid>, ReportError>
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_long_step_starts_a_new_piece() {
+        // Steps 1, 1, 10, 1: median 1, so the 10 (> 4) breaks the line.
+        let line = vec![(0.0, 0.0), (1.0, 0.0), (2.0, 0.0), (12.0, 0.0), (13.0, 0.0)];
+        let pieces = break_at_gaps(vec![line]);
+        assert_eq!(
+            pieces,
+            vec![
+                vec![(0.0, 0.0), (1.0, 0.0), (2.0, 0.0)],
+                vec![(12.0, 0.0), (13.0, 0.0)]
+            ]
+        );
+    }
 
     #[test]
     fn polylines_split_where_the_line_id_changes() {

@@ -187,16 +187,20 @@ pub(super) fn draw_layers<'a, DB: DrawingBackend + 'a>(
                 ..
             } => {
                 let style = ShapeStyle::from(color).stroke_width(*width);
-                let pieces: Vec<_> = lines
+                // Segment by segment: plotters' bitmap backend joins wide
+                // polylines with unlimited miters, which shoot spikes across
+                // the figure where a surface turns back on itself.
+                let segments: Vec<_> = lines
                     .iter()
                     .flat_map(|l| visible_pieces(l, visible))
+                    .flat_map(|piece| {
+                        let single = (piece.len() == 1).then(|| vec![piece[0], piece[0]]);
+                        let pairs: Vec<_> = piece.windows(2).map(<[_]>::to_vec).collect();
+                        single.into_iter().chain(pairs)
+                    })
                     .collect();
                 chart
-                    .draw_series(
-                        pieces
-                            .into_iter()
-                            .map(|piece| PathElement::new(piece, style)),
-                    )
+                    .draw_series(segments.into_iter().map(|s| PathElement::new(s, style)))
                     .map_err(err)?
             }
             Layer::Markers {
