@@ -50,13 +50,36 @@ pub struct BenchReport {
     pub wall_s: f64,
     /// Steps per second.
     pub steps_per_s: f64,
-    /// Ordered pair evaluations (i, j) with r_ij < 2h per second (each
-    /// pair is evaluated from both sides, so it counts twice).
+    /// Ordered pair interactions (i, j) with r_ij < 2h per second of wall
+    /// time, counted once per step (the momentum pass; each pair is
+    /// evaluated from both sides, so it counts twice; the continuity pass
+    /// over the same pairs is not counted again).
     pub pairs_per_s: f64,
     /// Mean neighbours per particle (ordered pairs / particles / evaluations).
     pub neighbours_mean: f64,
+    /// CPU time (user + system, all threads) of the timed steps, s, from
+    /// /proc/self/stat (Linux; 10 ms resolution); `None` elsewhere. On a
+    /// shared machine wall time includes waiting for a core, CPU time does not.
+    pub cpu_s: Option<f64>,
+    /// Ordered pairs per CPU second (pairs / cpu_s): the loaded-machine figure.
+    pub pairs_per_cpu_s: Option<f64>,
     /// Stage timers and counts of the timed steps.
     pub counters: Counters,
+}
+
+/// Linux USER_HZ: the unit of utime and stime in /proc/self/stat.
+const USER_HZ: f64 = 100.0;
+
+/// User + system CPU time of this process so far, s (Linux only).
+fn process_cpu_s() -> Option<f64> {
+    let stat = std::fs::read_to_string("/proc/self/stat").ok()?;
+    // Fields after the parenthesised command name; utime and stime are
+    // fields 14 and 15 of the line, i.e. 12 and 13 after ") ".
+    let rest = &stat[stat.rfind(')')? + 2..];
+    let fields: Vec<&str> = rest.split_whitespace().collect();
+    let utime: f64 = fields.get(11)?.parse().ok()?;
+    let stime: f64 = fields.get(12)?.parse().ok()?;
+    Some((utime + stime) / USER_HZ)
 }
 
 /// Runs the benchmark on its own rayon pool of `threads` threads.
@@ -73,11 +96,15 @@ pub fn bench(config: &BenchConfig) -> Result<BenchReport, SolverError> {
             sim.step(f64::INFINITY)?;
         }
         let before = *sim.counters();
+        let cpu_before = process_cpu_s();
         let start = Instant::now();
         for _ in 0..config.steps {
             sim.step(f64::INFINITY)?;
         }
         let wall_s = start.elapsed().as_secs_f64();
+        let cpu_s = process_cpu_s()
+            .zip(cpu_before)
+            .map(|(after, before)| after - before);
         let counters = difference(sim.counters(), &before);
         let particles = sim.particles().len();
         Ok(BenchReport {
@@ -88,6 +115,10 @@ pub fn bench(config: &BenchConfig) -> Result<BenchReport, SolverError> {
             steps_per_s: config.steps as f64 / wall_s,
             pairs_per_s: counters.pairs as f64 / wall_s,
             neighbours_mean: counters.pairs as f64 / counters.particle_evaluations.max(1) as f64,
+            cpu_s,
+            pairs_per_cpu_s: cpu_s
+                .filter(|&c| c > 0.0)
+                .map(|c| counters.pairs as f64 / c),
             counters,
         })
     })

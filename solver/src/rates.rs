@@ -168,33 +168,106 @@ impl PairInteraction for Momentum {
     }
 }
 
+/// Room per particle in the [`PairCache`]: enough for the lattice's 19
+/// neighbours at h = 1.2 d0 compressed by half, or h up to 1.5 h0; a
+/// particle with more is walked again instead of replayed.
+pub const CACHE_STRIDE: usize = 48;
+
+/// The neighbours (index and kernel factor f) each particle met in the last
+/// recorded walk, in walk order, so that a second pass over the same
+/// positions and smoothing lengths replays them instead of walking the
+/// cells again (same pairs, same order: the sums are bit-identical).
+#[derive(Debug, Clone, Default)]
+pub struct PairCache {
+    len: Vec<u32>,
+    j: Vec<u32>,
+    f: Vec<f64>,
+    valid: bool,
+}
+
+impl PairCache {
+    /// Forgets the recorded pairs (after a sort, a drift or a change of h).
+    pub fn invalidate(&mut self) {
+        self.valid = false;
+    }
+    /// True when a replay is possible.
+    pub fn is_valid(&self) -> bool {
+        self.valid
+    }
+}
+
 /// Runs one pass of the pair loop over all particles (in parallel on the
-/// current rayon pool) and writes each particle's sum into `out`.
+/// current rayon pool) and writes each particle's sum into `out`. With a
+/// valid `cache` the pairs are replayed from it; otherwise the cells are
+/// walked and the pairs recorded into it.
 pub fn pair_sums<K: Kernel, I: PairInteraction>(
     kernel: &K,
     grid: &CellGrid,
     data: &[PairData],
     interaction: &I,
     out: &mut [I::Sum],
+    cache: &mut PairCache,
 ) {
+    let n = data.len();
+    if cache.valid {
+        let c = &*cache;
+        out.par_iter_mut()
+            .enumerate()
+            .with_min_len(256)
+            .for_each(|(i, s)| {
+                let count = c.len[i] as usize;
+                *s = if count <= CACHE_STRIDE {
+                    replay(
+                        data,
+                        interaction,
+                        i,
+                        &c.j[i * CACHE_STRIDE..][..count],
+                        &c.f[i * CACHE_STRIDE..][..count],
+                    )
+                } else {
+                    walk(kernel, grid, data, interaction, i, &mut [], &mut []).0
+                };
+            });
+        return;
+    }
+    cache.len.resize(n, 0);
+    cache.j.resize(n * CACHE_STRIDE, 0);
+    cache.f.resize(n * CACHE_STRIDE, 0.0);
     out.par_iter_mut()
+        .zip(cache.len.par_iter_mut())
+        .zip(
+            cache
+                .j
+                .par_chunks_mut(CACHE_STRIDE)
+                .zip(cache.f.par_chunks_mut(CACHE_STRIDE)),
+        )
         .enumerate()
         .with_min_len(256)
-        .for_each(|(i, s)| *s = gather(kernel, grid, data, interaction, i));
+        .for_each(|(i, ((s, len), (js, fs)))| {
+            let (sum, count) = walk(kernel, grid, data, interaction, i, js, fs);
+            *s = sum;
+            *len = count as u32;
+        });
+    cache.valid = true;
 }
 
-/// The sum of particle i over its neighbours: the body of the pair loop.
+/// The sum of particle i over its neighbours, walking the 3 x 3 cells: the
+/// body of the pair loop. Records the first `js.len()` pairs (index, f) and
+/// returns the sum and the number of pairs.
 #[inline]
-fn gather<K: Kernel, I: PairInteraction>(
+fn walk<K: Kernel, I: PairInteraction>(
     kernel: &K,
     grid: &CellGrid,
     data: &[PairData],
     interaction: &I,
     i: usize,
-) -> I::Sum {
+    js: &mut [u32],
+    fs: &mut [f64],
+) -> (I::Sum, usize) {
     let me = &data[i];
     let support = kernel.support_factor();
     let mut s = I::Sum::default();
+    let mut count = 0;
     for row in grid.neighbour_rows(i) {
         let start = row.start;
         for (k, o) in data[row].iter().enumerate() {
@@ -208,7 +281,39 @@ fn gather<K: Kernel, I: PairInteraction>(
             }
             let f = kernel.gradient_factor(r2.sqrt(), h);
             interaction.add(me, o, &Pair { dx, dy, r2, h, f }, &mut s);
+            if count < js.len() {
+                js[count] = (start + k) as u32;
+                fs[count] = f;
+            }
+            count += 1;
         }
+    }
+    (s, count)
+}
+
+/// The sum of particle i over recorded pairs.
+#[inline]
+fn replay<I: PairInteraction>(
+    data: &[PairData],
+    interaction: &I,
+    i: usize,
+    js: &[u32],
+    fs: &[f64],
+) -> I::Sum {
+    let me = &data[i];
+    let mut s = I::Sum::default();
+    for (&j, &f) in js.iter().zip(fs) {
+        let o = &data[j as usize];
+        let dx = me.x - o.x;
+        let dy = me.y - o.y;
+        let pair = Pair {
+            dx,
+            dy,
+            r2: dx * dx + dy * dy,
+            h: 0.5 * (me.h + o.h),
+            f,
+        };
+        interaction.add(me, o, &pair, &mut s);
     }
     s
 }

@@ -15,7 +15,7 @@ use crate::kernel::{CubicSpline, Kernel};
 use crate::neighbours::CellGrid;
 use crate::particles::{Particles, kind};
 use crate::rates::{
-    Continuity, DivergenceSums, ForceSums, Momentum, PairData, PressureSplit, pair_sums,
+    Continuity, DivergenceSums, ForceSums, Momentum, PairCache, PairData, PressureSplit, pair_sums,
 };
 use crate::smoothing::SmoothingLength;
 use crate::timestep::{courant_step, fit_to_target, force_step};
@@ -54,6 +54,8 @@ pub struct Simulation {
     data: Vec<PairData>,
     divergence: Vec<DivergenceSums>,
     forces: Vec<ForceSums>,
+    /// Pairs of the last walk, replayed by a second pass at the same positions.
+    cache: PairCache,
     rates: Rates,
     /// min_i 0.25 sqrt(h_i / |a_i|) of the last momentum pass, s.
     force_step: f64,
@@ -123,6 +125,7 @@ impl Simulation {
             data: vec![PairData::default(); n],
             divergence: vec![DivergenceSums::default(); n],
             forces: vec![ForceSums::default(); n],
+            cache: PairCache::default(),
             rates: Rates {
                 ax: vec![0.0; n],
                 ay: vec![0.0; n],
@@ -221,7 +224,7 @@ impl Simulation {
                     cfl,
                     p.h[i],
                     eos.sound_speed(p.rho[i]),
-                    p.vx[i].hypot(p.vy[i]),
+                    (p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i]).sqrt(),
                 )
             })
             .reduce(|| f64::INFINITY, f64::min)
@@ -232,6 +235,7 @@ impl Simulation {
     pub(crate) fn sort(&mut self) {
         let now = Instant::now();
         self.grid.rebuild(&mut self.particles, self.cell_size);
+        self.cache.invalidate();
         lap(&mut self.counters.neighbour_search_s, now);
     }
 
@@ -277,6 +281,7 @@ impl Simulation {
             &self.data,
             &Continuity,
             &mut self.divergence,
+            &mut self.cache,
         );
         let (p, smoothing, sums) = (&self.particles, self.smoothing, &self.divergence);
         let r = &mut self.rates;
@@ -303,6 +308,7 @@ impl Simulation {
             &self.data,
             &self.momentum,
             &mut self.forces,
+            &mut self.cache,
         );
         now = lap(&mut self.counters.pair_loop_s, now);
         let (p, walls, sums) = (&self.particles, self.walls.as_ref(), &self.forces);
@@ -315,7 +321,7 @@ impl Simulation {
                 let wall = walls.acceleration(t, [p.x[i], p.y[i]], [p.vx[i], p.vy[i]]);
                 *ax = sums[i].ax + wall[0];
                 *ay = sums[i].ay + wall[1] - GRAVITY;
-                force_step(p.h[i], ax.hypot(*ay))
+                force_step(p.h[i], (*ax * *ax + *ay * *ay).sqrt())
             })
             .reduce(|| f64::INFINITY, f64::min);
         lap(&mut self.counters.walls_s, now);
@@ -324,14 +330,30 @@ impl Simulation {
         self.counters.pairs += sums.iter().map(|s| u64::from(s.pairs)).sum::<u64>();
     }
 
-    /// Density and smoothing length advance by dt with the continuity rates.
+    /// Density advances by dt with the continuity rates.
     pub(crate) fn kick_density(&mut self, dt: f64) {
         let start = Instant::now();
-        let (p, r, smoothing) = (&mut self.particles, &self.rates, self.smoothing);
-        for i in 0..p.len() {
-            p.rho[i] += dt * r.drho[i];
-            p.h[i] = smoothing.clamp(p.h[i] + dt * r.dh[i]);
+        let (p, r) = (&mut self.particles, &self.rates);
+        for (rho, drho) in p.rho.iter_mut().zip(&r.drho) {
+            *rho += dt * drho;
         }
+        self.counters.integration_s += start.elapsed().as_secs_f64();
+    }
+
+    /// The smoothing length advances by dt with the rate of Eq. (17) from
+    /// the last continuity pass, then is clamped (nothing when static).
+    /// Integrators call it after the momentum pass of the same positions, so
+    /// that both passes see one h and the second replays the first's pairs.
+    pub(crate) fn kick_smoothing(&mut self, dt: f64) {
+        if self.smoothing.mode == crate::config::SmoothingMode::Static {
+            return;
+        }
+        let start = Instant::now();
+        let (p, r, smoothing) = (&mut self.particles, &self.rates, self.smoothing);
+        for (h, dh) in p.h.iter_mut().zip(&r.dh) {
+            *h = smoothing.clamp(*h + dt * dh);
+        }
+        self.cache.invalidate();
         self.counters.integration_s += start.elapsed().as_secs_f64();
     }
 
@@ -350,6 +372,7 @@ impl Simulation {
     /// kept for the wall-crossing check).
     pub(crate) fn drift(&mut self, dt: f64) {
         let start = Instant::now();
+        self.cache.invalidate();
         let p = &mut self.particles;
         p.x_prev.copy_from_slice(&p.x);
         p.y_prev.copy_from_slice(&p.y);

@@ -18,11 +18,13 @@ impl Integrator for Leapfrog {
         sim.kick_density(half);
         sim.momentum_rates(t);
         sim.kick_velocity(half);
+        sim.kick_smoothing(half);
         sim.drift(dt);
         sim.sort();
         sim.momentum_rates(t + dt);
         sim.kick_velocity(half);
         sim.continuity_rates();
         sim.kick_density(half);
+        sim.kick_smoothing(half);
     }
 }

@@ -5,7 +5,8 @@ use crate::simulation::Simulation;
 
 /// Symplectic Euler (SPEC section 2): rho and h advanced with the rates at
 /// step n, v with the forces of step n (evaluated with the new pressure),
-/// then x with the new v. Two passes of the pair loop per step.
+/// then x with the new v. Two passes of the pair loop per step; the second
+/// replays the pairs of the first (h is advanced after it).
 #[derive(Debug, Clone, Copy, Default)]
 pub struct SymplecticEuler;
 
@@ -16,6 +17,7 @@ impl Integrator for SymplecticEuler {
         sim.kick_density(dt);
         sim.momentum_rates(t);
         sim.kick_velocity(dt);
+        sim.kick_smoothing(dt);
         sim.drift(dt);
     }
 }

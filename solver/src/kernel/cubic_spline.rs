@@ -59,11 +59,13 @@ impl Kernel for CubicSpline {
         C_2D / (h * h * h) * theta_prime_over_q(q) * q
     }
 
-    /// (dW/dr)/r = C_2D / h^4 theta'(q)/q; 1/m^4.
+    /// (dW/dr)/r = C_2D / h^4 theta'(q)/q; 1/m^4. One division (1/h) on
+    /// the inner branch, two on the outer: this is the pair loop's hot spot.
     #[inline(always)]
     fn gradient_factor(&self, r: f64, h: f64) -> f64 {
-        let h2 = h * h;
-        C_2D / (h2 * h2) * theta_prime_over_q(r / h)
+        let inv_h = 1.0 / h;
+        let inv_h2 = inv_h * inv_h;
+        C_2D * inv_h2 * inv_h2 * theta_prime_over_q(r * inv_h)
     }
 }
 
@@ -120,7 +122,9 @@ mod tests {
             assert!((g[1] - 0.8 * exact).abs() <= 1e-9 * exact.abs());
         }
         assert_eq!(k.value(2.0 * h, h), 0.0);
-        assert_eq!(k.gradient_factor(2.0 * h, h), 0.0);
+        // 2h * (1/h) may round to just below 2: zero up to round-off.
+        assert!(k.gradient_factor(2.0 * h, h).abs() < 1e-12 * C_2D / h.powi(4));
+        assert_eq!(k.gradient_factor(2.0001 * h, h), 0.0);
     }
 
     /// W(0, h) = C_2D / h^2 (theta(0) = 1); at h = 1: 10/(7 pi) = 0.454728...
