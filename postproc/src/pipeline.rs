@@ -186,10 +186,15 @@ pub fn state_at(source: &RunSource, t: f64) -> Result<(Snapshot, bool), PostErro
             Ok((Snapshot::lerp_by_id(&sa, &sb, t)?, true))
         }
         _ => Err(PostError::Invalid(format!(
-            "{}: no dumps around t = {t:.4} s (the run has {:.4} .. {:.4} s); lower the shift or extend the run",
+            "{}: no dumps around t = {t:.4} s (the run has {:.4} .. {:.4} s); {}",
             source.dir.display(),
             dumps[0].time,
-            dumps[dumps.len() - 1].time
+            dumps[dumps.len() - 1].time,
+            if t < dumps[0].time {
+                "lower the shift"
+            } else {
+                "raise the shift or extend the run"
+            }
         ))),
     }
 }
