@@ -103,6 +103,18 @@ pub fn file_stem(text: &str) -> String {
         .collect()
 }
 
+/// How a group of cases sharing `value` of parameter `axis` is named:
+/// the paper's notation where it has one (`res = 4 (L_CD/4)`).
+pub fn group_label(axis: &str, value: &str) -> String {
+    match axis {
+        "" => "all cases".to_owned(),
+        RESOLUTION_PARAM => format!("res = {value} (d0 = L_CD/{value})"),
+        "wall_scale" => format!("wall_scale = {value} (segments {value} d0)"),
+        "h" => format!("{value} h"),
+        _ => format!("{axis} = {value}"),
+    }
+}
+
 /// Mean of finite values; `None` when there is none.
 fn mean(values: &[f64]) -> Option<f64> {
     (!values.is_empty()).then(|| values.iter().sum::<f64>() / values.len() as f64)
@@ -176,11 +188,7 @@ pub fn fig9_figure(study: &Study, numbers: &Fig9Numbers) -> BuiltFigure {
         .groups
         .iter()
         .map(|g| BarGroup {
-            label: if numbers.axis.is_empty() {
-                "all cases".to_owned()
-            } else {
-                format!("{} = {}", numbers.axis, g.value)
-            },
+            label: group_label(&numbers.axis, &g.value),
             bars: g
                 .bars
                 .iter()
@@ -372,11 +380,7 @@ pub fn surface_figures(study: &Study) -> Result<Vec<BuiltFigure>, ReportError> {
         if chosen.is_empty() {
             continue;
         }
-        let group = if axis.is_empty() {
-            "all cases".to_owned()
-        } else {
-            format!("{axis} = {value}")
-        };
+        let group = group_label(&axis, &value);
         let held_text: Vec<String> = held
             .iter()
             .map(|n| format!("{n} = {}", best.param(n)))
@@ -655,6 +659,13 @@ mod tests {
     fn stems_are_safe_file_names() {
         assert_eq!(file_stem("fig9_wall scale/2"), "fig9_wall_scale_2");
         assert_eq!(file_stem("case_gruneisen_q0.1-0"), "case_gruneisen_q0.1-0");
+    }
+
+    #[test]
+    fn groups_use_the_papers_names() {
+        assert_eq!(group_label("res", "10"), "res = 10 (d0 = L_CD/10)");
+        assert_eq!(group_label("", ""), "all cases");
+        assert_eq!(group_label("c0", "20"), "c0 = 20");
     }
 
     #[test]
