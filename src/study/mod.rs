@@ -183,12 +183,12 @@ pub fn run(
     if jobs == Some(0) {
         return Err(bad_input("--jobs must be at least 1"));
     }
+    let engine = WetbedEngine::new(selection.post.clone(), &selection.matrix).map_err(bad_input)?;
     let study = StudyDir::new(out);
     study
         .prepare()
         .with_context(|| format!("cannot prepare the study directory {}", out.display()))?;
     study.write_study_json(&study_json(selection))?;
-    let engine = WetbedEngine::new(selection.post.clone(), &selection.matrix).map_err(bad_input)?;
     let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
     let parallelism = Parallelism::new(jobs, cores, selection.cases.len());
     let progress = indicatif::MultiProgress::new();
