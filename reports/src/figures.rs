@@ -11,7 +11,7 @@ use crate::figure::{
     SeriesLabelPosition, XyPanel, color_for,
 };
 use crate::inputs::{read_dummies, read_grid, read_streamlines, read_surface};
-use crate::study::{Case, PAIR_PARAMS, RESOLUTION_PARAM, Study, value_text};
+use crate::study::{Case, PAIR_PARAMS, RESOLUTION_PARAM, Study};
 
 /// Grey of the experiment, as in the paper's Figures 5-8.
 const EXPERIMENT_GREY: plotters::style::RGBColor = plotters::style::RGBColor(120, 120, 120);
@@ -120,16 +120,26 @@ fn mean(values: &[f64]) -> Option<f64> {
     (!values.is_empty()).then(|| values.iter().sum::<f64>() / values.len() as f64)
 }
 
-/// The axes Figure 9 is grouped by: resolution first, then every other
-/// varying parameter outside the EOS x viscosity pair; with none, one group.
+/// The axes Figure 9 is grouped by: resolution first (even when the study
+/// holds one resolution, as the paper's figure is grouped by it), then every
+/// other varying parameter outside the EOS x viscosity pair; with none, one
+/// group of all cases.
 pub fn fig9_axes(study: &Study) -> Vec<String> {
-    let mut axes: Vec<String> = study
-        .axes
+    let has_resolution = study
+        .cases
         .iter()
-        .map(|a| a.name.clone())
-        .filter(|n| !PAIR_PARAMS.contains(&n.as_str()))
+        .any(|c| c.row.params.contains_key(RESOLUTION_PARAM));
+    let mut axes: Vec<String> = has_resolution
+        .then(|| RESOLUTION_PARAM.to_owned())
+        .into_iter()
         .collect();
-    axes.sort_by_key(|n| n != RESOLUTION_PARAM);
+    axes.extend(
+        study
+            .axes
+            .iter()
+            .map(|a| a.name.clone())
+            .filter(|n| !PAIR_PARAMS.contains(&n.as_str()) && n != RESOLUTION_PARAM),
+    );
     if axes.is_empty() {
         axes.push(String::new());
     }
@@ -139,10 +149,7 @@ pub fn fig9_axes(study: &Study) -> Vec<String> {
 /// The numbers of Figure 9 grouped by `axis` (empty: one group of all
 /// cases): per group and pair, the mean of the finished cases' mean errors.
 pub fn fig9_numbers(study: &Study, axis: &str) -> Fig9Numbers {
-    let values: Vec<String> = match study.axis(axis) {
-        Some(a) => a.values.iter().map(value_text).collect(),
-        None => vec![String::new()],
-    };
+    let values = study.values_of(axis);
     let groups = values
         .into_iter()
         .map(|value| {
@@ -355,10 +362,7 @@ pub fn surface_figures(study: &Study) -> Result<Vec<BuiltFigure>, ReportError> {
         .map(|a| a.name.as_str())
         .filter(|n| *n != axis && !PAIR_PARAMS.contains(n))
         .collect();
-    let values: Vec<String> = match study.axis(&axis) {
-        Some(a) => a.values.iter().map(value_text).collect(),
-        None => vec![String::new()],
-    };
+    let values = study.values_of(&axis);
     let mut figures = Vec::new();
     for value in values {
         let in_group = |c: &&Case| axis.is_empty() || c.param(&axis) == value;

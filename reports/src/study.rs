@@ -219,6 +219,19 @@ impl Study {
         self.axes.iter().find(|a| a.name == name)
     }
 
+    /// The distinct values of parameter `name` as text, in axis order (one
+    /// value when it does not vary); `[""]` for the empty name (all cases).
+    pub fn values_of(&self, name: &str) -> Vec<String> {
+        if name.is_empty() {
+            return vec![String::new()];
+        }
+        if let Some(axis) = self.axis(name) {
+            return axis.values.iter().map(value_text).collect();
+        }
+        let first = self.cases.iter().find_map(|c| c.row.params.get(name));
+        vec![first.map(value_text).unwrap_or_default()]
+    }
+
     /// The case with the lowest mean error.
     pub fn best(&self) -> Option<&Case> {
         self.cases.first().filter(|c| c.mean_error().is_some())

@@ -160,3 +160,22 @@ fn a_directory_without_a_study_table_names_the_file() {
     let err = write_report(Path::new(dir.path())).unwrap_err().to_string();
     assert!(err.contains("study.parquet"), "{err}");
 }
+
+#[test]
+fn a_single_resolution_still_gets_its_figure9_group() {
+    let dir = tempfile::tempdir().unwrap();
+    let rows = write_synthetic_study(dir.path());
+    let res4: Vec<_> = rows.into_iter().filter(|r| r.params["res"] == 4).collect();
+    wetbed_reports::write_study_table(dir.path(), &res4).unwrap();
+    let summary = write_report(dir.path()).unwrap();
+    let listing: serde_json::Value =
+        serde_json::from_str(&fs::read_to_string(&summary.figures_json).unwrap()).unwrap();
+    let axes: Vec<&str> = listing["figure9"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|f| f["axis"].as_str().unwrap())
+        .collect();
+    assert_eq!(axes, ["res", "h"]);
+    assert_eq!(listing["figure9"][0]["groups"].as_array().unwrap().len(), 1);
+}
