@@ -68,6 +68,14 @@ fn print_table(r: &BenchReport) {
         r.pairs_per_s / 1e6,
         r.neighbours_mean
     );
+    if let (Some(cpu), Some(per_cpu)) = (r.cpu_s, r.pairs_per_cpu_s) {
+        println!(
+            "  CPU time {:.2} s ({:.0}% of wall x threads): {:.1} M pairs per CPU second",
+            cpu,
+            100.0 * cpu / (r.wall_s * r.threads as f64),
+            per_cpu / 1e6
+        );
+    }
     println!(
         "  stages: pair loop {:.0}%, neighbour search {:.0}%, eos {:.0}%, walls {:.0}%, integration {:.0}%, checks {:.0}%",
         share(c.pair_loop_s),

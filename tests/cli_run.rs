@@ -1,0 +1,63 @@
+//! End-to-end test of `wetbed run`: a tiny case from flags, its run.json and
+//! dumps, a bad flag value and an unsupported wall model.
+
+use std::process::Command;
+
+fn wetbed() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_wetbed"))
+}
+
+#[test]
+fn run_writes_run_json_and_dumps_at_the_exact_times() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("run");
+    let status = wetbed()
+        .args([
+            "run", "--quiet", "--depth", "0.038", "--res", "2", "--eos", "morris", "--c0", "12.1",
+        ])
+        .args([
+            "--t-end",
+            "0.03",
+            "--dump-every",
+            "0",
+            "--at",
+            "0.013,0.02",
+            "--vtk",
+            "--out",
+        ])
+        .arg(&out)
+        .status()
+        .unwrap();
+    assert!(status.success());
+    let run: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("run.json")).unwrap()).unwrap();
+    assert_eq!(run["status"], "finished");
+    let times: Vec<f64> = run["dumps"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|d| d["time"].as_f64().unwrap())
+        .collect();
+    assert_eq!(times, vec![0.0, 0.013, 0.02, 0.03]);
+    assert!(out.join("dumps/00003.parquet").is_file() && out.join("dumps/00003.vtp").is_file());
+    assert_eq!(run["case"]["eos"], "morris");
+}
+
+#[test]
+fn bad_input_exits_2_with_a_message() {
+    let dir = tempfile::tempdir().unwrap();
+    let output = wetbed()
+        .args(["run", "--quiet", "--cfl", "3", "--out"])
+        .arg(dir.path())
+        .output()
+        .unwrap();
+    assert_eq!(output.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&output.stderr).contains("cfl"));
+    let output = wetbed()
+        .args(["run", "--quiet", "--walls", "dbc", "--out"])
+        .arg(dir.path())
+        .output()
+        .unwrap();
+    assert_eq!(output.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&output.stderr).contains("issue 6"));
+}
