@@ -68,6 +68,24 @@ fn a_column_mapping_renames_and_filters() {
     assert!(ColumnMap::parse("speed=U", plain()).is_err());
 }
 
+/// A TOML column map with its own separator; an unknown key is refused.
+#[test]
+fn a_toml_column_map_is_read() {
+    let dir = tempfile::tempdir().unwrap();
+    let toml = write(
+        &dir,
+        "map.toml",
+        "x = \"X\"\ny = \"Y\"\np = \"P\"\nseparator = \"|\"\n",
+    );
+    let map = ColumnMap::parse(toml.to_str().unwrap(), plain()).unwrap();
+    let path = write(&dir, "a.csv", "X|Y|P\n0.1|0.2|3\n");
+    let snap = read_csv_dump(&path, &map).unwrap();
+    assert_eq!((snap.x[0], snap.y[0], snap.p[0]), (0.1, 0.2, 3.0));
+    assert!(snap.vx[0].is_nan());
+    let bad = write(&dir, "bad.toml", "x = \"X\"\ny = \"Y\"\nspeed = \"U\"\n");
+    assert!(error_of(ColumnMap::parse(bad.to_str().unwrap(), plain()), &bad).contains("speed"));
+}
+
 #[test]
 fn a_missing_column_is_named() {
     let dir = tempfile::tempdir().unwrap();
@@ -202,16 +220,26 @@ fn a_vtp_file_is_read_with_a_mapping() {
             },
         }),
     };
+    let legacy = dir.path().join("a.vtk");
+    // Legacy binary VTK is big-endian by the format's definition.
+    Vtk {
+        byte_order: ByteOrder::BigEndian,
+        ..vtk.clone()
+    }
+    .export(&legacy)
+    .unwrap();
     vtk.export(&path).unwrap();
     let map = ColumnMap::parse(
         "vx=Vel[0],vy=Vel[2],p=Press",
         ColumnMap::preset(Preset::Vtk),
     )
     .unwrap();
-    let snap = read_vtk_dump(&path, &map).unwrap();
-    assert_eq!(snap.y, vec![0.2, 0.4], "z is vertical in an x-z file");
-    assert_eq!(snap.vy, vec![2.0, 4.0]);
-    assert_eq!(snap.p, vec![5.0, 6.0]);
+    for file in [&path, &legacy] {
+        let snap = read_vtk_dump(file, &map).unwrap();
+        assert_eq!(snap.y, vec![0.2, 0.4], "z is vertical in an x-z file");
+        assert_eq!(snap.vy, vec![2.0, 4.0]);
+        assert_eq!(snap.p, vec![5.0, 6.0]);
+    }
     let bad = ColumnMap::parse("p=Pressure", ColumnMap::preset(Preset::Vtk)).unwrap();
     assert!(
         error_of(read_vtk_dump(&path, &bad), &path).contains("no point-data array \"Pressure\"")
