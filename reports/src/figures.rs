@@ -630,7 +630,7 @@ pub fn front_time_figure(study: &Study) -> BuiltFigure {
         kind: FigureKind::FrontTime,
         case_id: None,
         caption: format!(
-            "Front: the most downstream x where the surface stands {:.0} cm above the bed depth. Cases coloured by EOS x viscosity pair; grey: the experiment's profiles; black: Stoker's bore from the gate at x = {X_GATE} m, drawn at t_exp = t + {:.3} s.",
+            "Front: the most downstream x where the surface stands {:.0} cm above the bed depth. Cases coloured by EOS x viscosity pair; grey: the experiment's profiles; black: Stoker's bore from the gate at x = {X_GATE} m, drawn at t_exp = t + {:.3} s (shallow water, no gate; in the 0.38 m tank it holds until the rarefaction returns from the back wall, t of about 0.31 s).",
             100.0 * DEFAULT_FRONT_THRESHOLD,
             study.shift
         ),

@@ -179,3 +179,15 @@ fn a_single_resolution_still_gets_its_figure9_group() {
     assert_eq!(axes, ["res", "h"]);
     assert_eq!(listing["figure9"][0]["groups"].as_array().unwrap().len(), 1);
 }
+
+#[test]
+fn a_second_report_removes_figures_it_no_longer_draws() {
+    let dir = tempfile::tempdir().unwrap();
+    write_synthetic_study(dir.path());
+    let summary = write_report(dir.path()).unwrap();
+    let figures = summary.index.parent().unwrap().join("figures");
+    fs::write(figures.join("case_removed_from_the_study.png"), b"old").unwrap();
+    write_report(dir.path()).unwrap();
+    assert!(!figures.join("case_removed_from_the_study.png").exists());
+    assert!(figures.join("fig9_res.png").exists());
+}
