@@ -91,12 +91,12 @@ impl StudyDir {
     }
 
     /// Creates `cases/` and removes the trash a killed study left behind.
+    /// Best effort: another shard may be deleting the same trash right now.
     pub fn prepare(&self) -> io::Result<()> {
         fs::create_dir_all(self.cases_dir())?;
-        for entry in fs::read_dir(self.cases_dir())? {
-            let entry = entry?;
+        for entry in fs::read_dir(self.cases_dir())?.flatten() {
             if entry.file_name().to_string_lossy().starts_with(".trash-") {
-                fs::remove_dir_all(entry.path())?;
+                let _ = fs::remove_dir_all(entry.path());
             }
         }
         Ok(())
@@ -116,7 +116,11 @@ impl StudyDir {
         }
         let trash = self.cases_dir().join(unique_name(".trash-"));
         fs::rename(dir, &trash)?;
-        fs::remove_dir_all(trash)
+        // Once renamed the directory is gone from its name, which is what
+        // counts; trash that cannot be deleted now (another shard's
+        // `prepare` may be at it) goes at the next start.
+        let _ = fs::remove_dir_all(trash);
+        Ok(())
     }
 
     /// The case directories present (whatever matrix or shard made them),
