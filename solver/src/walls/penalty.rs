@@ -54,6 +54,16 @@ impl PenaltyContact {
     /// Penalty acceleration from one wall segment a-b, m/s^2 (Hooke's law on the penetration).
     #[inline]
     fn push_from(&self, a: [f64; 2], b: [f64; 2], p: [f64; 2]) -> [f64; 2] {
+        // Most particles are far from most walls: reject them on the
+        // segment's bounding box grown by the contact distance.
+        let c = self.contact;
+        if p[0] < a[0].min(b[0]) - c
+            || p[0] > a[0].max(b[0]) + c
+            || p[1] < a[1].min(b[1]) - c
+            || p[1] > a[1].max(b[1]) + c
+        {
+            return [0.0, 0.0];
+        }
         let q = closest_point(a, b, p);
         let (dx, dy) = (p[0] - q[0], p[1] - q[1]);
         let d2 = dx * dx + dy * dy;
