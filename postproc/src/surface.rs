@@ -5,7 +5,10 @@ use spade::Triangulation;
 use std::collections::HashMap;
 
 /// The free surface as polylines of dummy nodes (m), each ordered along the
-/// surface, longest first.
+/// surface, longest first: the dummies on the outline of the fluid region.
+/// (Where kept triangles bridge the shallow scallop between two surface
+/// particles' arcs, the dummies inside that sliver are not on the outline
+/// and are left out.)
 ///
 /// The boundary of the fluid triangles is walked edge by edge (fluid on the
 /// left, so every loop runs counter-clockwise round the liquid); each loop
