@@ -334,9 +334,11 @@ impl Simulation {
     pub(crate) fn kick_density(&mut self, dt: f64) {
         let start = Instant::now();
         let (p, r) = (&mut self.particles, &self.rates);
-        for (rho, drho) in p.rho.iter_mut().zip(&r.drho) {
-            *rho += dt * drho;
-        }
+        p.rho
+            .par_iter_mut()
+            .zip(&r.drho)
+            .with_min_len(4096)
+            .for_each(|(rho, drho)| *rho += dt * drho);
         self.counters.integration_s += start.elapsed().as_secs_f64();
     }
 
@@ -350,9 +352,10 @@ impl Simulation {
         }
         let start = Instant::now();
         let (p, r, smoothing) = (&mut self.particles, &self.rates, self.smoothing);
-        for (h, dh) in p.h.iter_mut().zip(&r.dh) {
-            *h = smoothing.clamp(*h + dt * dh);
-        }
+        p.h.par_iter_mut()
+            .zip(&r.dh)
+            .with_min_len(4096)
+            .for_each(|(h, dh)| *h = smoothing.clamp(*h + dt * dh));
         self.cache.invalidate();
         self.counters.integration_s += start.elapsed().as_secs_f64();
     }
@@ -361,10 +364,13 @@ impl Simulation {
     pub(crate) fn kick_velocity(&mut self, dt: f64) {
         let start = Instant::now();
         let (p, r) = (&mut self.particles, &self.rates);
-        for i in 0..p.len() {
-            p.vx[i] += dt * r.ax[i];
-            p.vy[i] += dt * r.ay[i];
-        }
+        (&mut p.vx[..], &mut p.vy[..], &r.ax[..], &r.ay[..])
+            .into_par_iter()
+            .with_min_len(4096)
+            .for_each(|(vx, vy, ax, ay)| {
+                *vx += dt * ax;
+                *vy += dt * ay;
+            });
         self.counters.integration_s += start.elapsed().as_secs_f64();
     }
 
@@ -374,12 +380,22 @@ impl Simulation {
         let start = Instant::now();
         self.cache.invalidate();
         let p = &mut self.particles;
-        p.x_prev.copy_from_slice(&p.x);
-        p.y_prev.copy_from_slice(&p.y);
-        for i in 0..p.len() {
-            p.x[i] += dt * p.vx[i];
-            p.y[i] += dt * p.vy[i];
-        }
+        (
+            &mut p.x[..],
+            &mut p.y[..],
+            &mut p.x_prev[..],
+            &mut p.y_prev[..],
+            &p.vx[..],
+            &p.vy[..],
+        )
+            .into_par_iter()
+            .with_min_len(4096)
+            .for_each(|(x, y, xp, yp, vx, vy)| {
+                *xp = *x;
+                *yp = *y;
+                *x += dt * vx;
+                *y += dt * vy;
+            });
         self.counters.integration_s += start.elapsed().as_secs_f64();
     }
 
@@ -390,37 +406,41 @@ impl Simulation {
         let start = Instant::now();
         let p = &self.particles;
         let [x0, x1, y0, y1] = self.domain;
-        let failure = (0..p.len()).find_map(|i| {
-            let state = [p.x[i], p.y[i], p.vx[i], p.vy[i], p.rho[i], p.h[i]];
-            if state.iter().any(|v| !v.is_finite()) {
-                return Some((
-                    i,
-                    format!("non-finite state (x, y, vx, vy, rho, h) = {state:?}"),
-                ));
-            }
-            if p.x[i] < x0 || p.x[i] > x1 || p.y[i] < y0 || p.y[i] > y1 {
-                return Some((
-                    i,
-                    format!(
-                        "left the domain [{x0}, {x1}] x [{y0}, {y1}] m at ({:.5}, {:.5})",
-                        p.x[i], p.y[i]
-                    ),
-                ));
-            }
-            let mu = p.rho[i] / RHO0 - 1.0;
-            if mu.abs() > self.density_bound {
-                return Some((
-                    i,
-                    format!(
-                        "density {:.2} kg/m^3 is off rho0 by more than the bound {} ({:+.3})",
-                        p.rho[i], self.density_bound, mu
-                    ),
-                ));
-            }
-            self.walls
-                .crossing(self.time, [p.x_prev[i], p.y_prev[i]], [p.x[i], p.y[i]])
-                .map(|why| (i, why))
-        });
+        // find_map_first: the lowest failing index whatever the thread split.
+        let failure = (0..p.len())
+            .into_par_iter()
+            .with_min_len(4096)
+            .find_map_first(|i| {
+                let state = [p.x[i], p.y[i], p.vx[i], p.vy[i], p.rho[i], p.h[i]];
+                if state.iter().any(|v| !v.is_finite()) {
+                    return Some((
+                        i,
+                        format!("non-finite state (x, y, vx, vy, rho, h) = {state:?}"),
+                    ));
+                }
+                if p.x[i] < x0 || p.x[i] > x1 || p.y[i] < y0 || p.y[i] > y1 {
+                    return Some((
+                        i,
+                        format!(
+                            "left the domain [{x0}, {x1}] x [{y0}, {y1}] m at ({:.5}, {:.5})",
+                            p.x[i], p.y[i]
+                        ),
+                    ));
+                }
+                let mu = p.rho[i] / RHO0 - 1.0;
+                if mu.abs() > self.density_bound {
+                    return Some((
+                        i,
+                        format!(
+                            "density {:.2} kg/m^3 is off rho0 by more than the bound {} ({:+.3})",
+                            p.rho[i], self.density_bound, mu
+                        ),
+                    ));
+                }
+                self.walls
+                    .crossing(self.time, [p.x_prev[i], p.y_prev[i]], [p.x[i], p.y[i]])
+                    .map(|why| (i, why))
+            });
         self.counters.checks_s += start.elapsed().as_secs_f64();
         match failure {
             None => Ok(()),
