@@ -35,6 +35,8 @@
 //! (`docs/fluid-triangle-rule.svg`, drawn from a real triangulation by
 //! `cargo run --release -p wetbed-postproc --example triangle_rule_figure`.)
 
+#![warn(missing_docs)]
+
 mod arc;
 pub mod bench;
 mod dummies;
