@@ -215,7 +215,7 @@ fn a_killed_study_resumes_without_recomputing_and_gives_the_same_table() {
     );
     assert_eq!(first["failed"].as_u64(), Some(0), "{first}");
 
-    // Killed as soon as the first case is complete.
+    // Killed as soon as the first case is complete and in the table.
     let killed = dir.path().join("killed");
     let mut child = study_command(&matrix, &killed)
         .stdout(Stdio::null())
@@ -223,7 +223,7 @@ fn a_killed_study_resumes_without_recomputing_and_gives_the_same_table() {
         .spawn()
         .unwrap();
     let start = Instant::now();
-    while finished_cases(&killed).is_empty() {
+    while !killed.join("study.parquet").exists() {
         assert!(
             start.elapsed() < Duration::from_secs(120),
             "no case finished"
@@ -242,6 +242,10 @@ fn a_killed_study_resumes_without_recomputing_and_gives_the_same_table() {
         "{} cases finished",
         before.len()
     );
+    // The table is rewritten as each case ends, so the killed study left one
+    // with the cases it finished (a case may end between the two reads).
+    let rows = wetbed_reports::read_study_table(&killed).unwrap().len();
+    assert!((1..=before.len()).contains(&rows), "{rows} rows");
 
     // Run again: the finished cases are skipped and their files untouched.
     let second = summary(&study_command(&matrix, &killed).output().unwrap());

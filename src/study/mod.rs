@@ -192,6 +192,15 @@ pub fn run(
     let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
     let parallelism = Parallelism::new(jobs, cores, selection.cases.len());
     let progress = indicatif::MultiProgress::new();
+    // The table is rewritten as each case ends (one writer at a time), so a
+    // study killed part way, e.g. by a batch time limit, leaves a current table.
+    let table_lock = std::sync::Mutex::new(());
+    let refresh_table = |_: &CaseOutcome| {
+        let _one_writer = table_lock.lock().unwrap_or_else(|e| e.into_inner());
+        if let Err(e) = write_table(&study) {
+            progress.suspend(|| eprintln!("warning: the study table is not up to date: {e:#}"));
+        }
+    };
     let outcomes = runner::run_cases(
         &study,
         &selection.cases,
@@ -199,9 +208,9 @@ pub fn run(
         parallelism,
         retry_failed,
         &progress,
+        &refresh_table,
     )?;
-    let rows = table::rows(&study)?;
-    wetbed_reports::write_study_table(study.root(), &rows)?;
+    let rows = write_table(&study)?;
     Ok(StudyDone {
         study_dir: out.to_path_buf(),
         summary: Summary::of(&outcomes),
@@ -209,6 +218,14 @@ pub fn run(
         table: out.join(wetbed_reports::table::STUDY_PARQUET),
         outcomes,
     })
+}
+
+/// Writes `study.parquet` and `study.csv` from every recorded case of the
+/// study directory; returns the rows.
+fn write_table(study: &StudyDir) -> anyhow::Result<Vec<wetbed_reports::StudyRow>> {
+    let rows = table::rows(study)?;
+    wetbed_reports::write_study_table(study.root(), &rows)?;
+    Ok(rows)
 }
 
 /// `study.json`: the matrix as run (without the shard, so every shard of

@@ -149,8 +149,9 @@ impl Summary {
     }
 }
 
-/// Runs `cases` in `study`, skipping what is complete; returns one outcome
-/// per case in the order given. Only an I/O failure of the study directory
+/// Runs `cases` in `study`, skipping what is complete, and calls
+/// `after_each` as each case ends; returns one outcome per case in the
+/// order given. Only an I/O failure of the study directory
 /// itself is an error; case failures are outcomes.
 pub fn run_cases(
     study: &StudyDir,
@@ -159,6 +160,7 @@ pub fn run_cases(
     parallelism: Parallelism,
     retry_failed: bool,
     progress: &MultiProgress,
+    after_each: &(dyn Fn(&CaseOutcome) + Sync),
 ) -> anyhow::Result<Vec<CaseOutcome>> {
     study.prepare()?;
     let study_bar = progress.add(ProgressBar::new(cases.len() as u64));
@@ -187,6 +189,7 @@ pub fn run_cases(
             let outcome = outcome?;
             study_bar.inc(1);
             log_line(progress, &outcome.log_line(started.elapsed().as_secs_f64()));
+            after_each(&outcome);
             if outcome.status == CaseStatus::Failed {
                 study_bar.set_message(format!("({} failed)", failed_so_far(&outcomes) + 1));
             }
@@ -405,7 +408,13 @@ mod tests {
     fn run(study: &StudyDir, engine: &FakeEngine, retry: bool) -> Summary {
         let par = Parallelism::new(Some(2), 2, 3);
         let progress = MultiProgress::with_draw_target(indicatif::ProgressDrawTarget::hidden());
-        Summary::of(&run_cases(study, &cases(), engine, par, retry, &progress).unwrap())
+        let ended = AtomicUsize::new(0);
+        let count = |_: &CaseOutcome| {
+            ended.fetch_add(1, Ordering::SeqCst);
+        };
+        let outcomes = run_cases(study, &cases(), engine, par, retry, &progress, &count).unwrap();
+        assert_eq!(ended.load(Ordering::SeqCst), outcomes.len());
+        Summary::of(&outcomes)
     }
 
     #[test]
