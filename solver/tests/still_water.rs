@@ -3,6 +3,7 @@
 //! count unchanged (SPEC "must show" 1).
 
 use wetbed_solver::constants::{GRAVITY, RHO0};
+use wetbed_solver::walls::WallModel;
 use wetbed_solver::{CaseConfig, EosKind, Geometry, IntegratorKind, Simulation};
 
 /// Column height H, m.
@@ -45,10 +46,21 @@ fn still_water(integrator: IntegratorKind) -> (f64, Vec<f64>) {
     // the start-up oscillation of a few percent undamped at any instant.
     sim.advance_to(0.4).unwrap();
     let mut samples = Vec::new();
+    let mut loads = Vec::new();
     for k in 1..=20 {
         sim.advance_to(0.4 + 0.005 * k as f64).unwrap();
         samples.push(bottom_pressure(&sim, d0));
+        loads.push(bed_load(&sim));
     }
+    // The load the bed carries (what a pressure gauge in the bed reads) is
+    // hydrostatic: within 5 % of rho0 g H on average over the last 0.1 s.
+    let load = loads.iter().sum::<f64>() / loads.len() as f64;
+    let hydrostatic = RHO0 * GRAVITY * H;
+    eprintln!("{integrator:?}: bed load {load:.1} Pa, rho0 g H = {hydrostatic:.1} Pa");
+    assert!(
+        (load / hydrostatic - 1.0).abs() < 0.05,
+        "bed load {load:.1} Pa vs {hydrostatic:.1} Pa ({loads:.0?})"
+    );
     assert_eq!(sim.time(), 0.5);
     let mean = samples.iter().sum::<f64>() / samples.len() as f64;
 
@@ -76,6 +88,24 @@ fn still_water(integrator: IntegratorKind) -> (f64, Vec<f64>) {
     }
 
     (mean, samples)
+}
+
+/// The bed's contact force per unit width, Pa: sum_i m_i a_wall,y / WIDTH
+/// over the particles touching the bed (y < d0; the side walls push
+/// horizontally).
+fn bed_load(sim: &Simulation) -> f64 {
+    let p = sim.particles();
+    let d0 = sim.d0();
+    (0..p.len())
+        .filter(|&i| p.y[i] < d0)
+        .map(|i| {
+            p.m[i]
+                * sim
+                    .walls()
+                    .acceleration(sim.time(), [p.x[i], p.y[i]], [p.vx[i], p.vy[i]])[1]
+        })
+        .sum::<f64>()
+        / WIDTH
 }
 
 /// Mean pressure of the particles of the lowest layer (y < d0), Pa. Their
