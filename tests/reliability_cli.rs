@@ -1,0 +1,699 @@
+//! Bad input at the command line (issue 7, item 1): every reader the CLI
+//! exposes (`wetbed post` with `--format csv` and `dualsphysics-csv`,
+//! `wetbed reference show`/`verify`, `wetbed run --case`, `wetbed study
+//! --matrix --dry-run`) is fed an empty file, a truncated file, a wrong
+//! delimiter, a missing column, a non-numeric cell, NaN and infinite values,
+//! a duplicated particle id, zero fluid particles and a directory where a
+//! file is expected.
+//!
+//! Each must exit with code 2 (bad input, `src/exit.rs`), never panic, print
+//! one line that names the file (and the line and column where the format
+//! has lines), and leave no output files behind. The inputs are the real
+//! files (the DualSPHysics fixture, a SPHERIC archive profile) or a small
+//! lattice, with one defect each. Tests marked `#[ignore = "defect: ..."]`
+//! fail today and document a defect of a reader; CI skips them.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+/// The binary with `args`; more arguments (paths) are added with `.arg`.
+fn wetbed(args: &[&str]) -> Command {
+    let mut cmd = Command::new(env!("CARGO_BIN_EXE_wetbed"));
+    cmd.args(args);
+    cmd
+}
+
+/// Runs a command to its end.
+fn output(cmd: &mut Command) -> Output {
+    cmd.output().expect("the wetbed binary runs")
+}
+
+fn repo_file(rel: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join(rel)
+}
+
+fn read_repo_file(rel: &str) -> String {
+    std::fs::read_to_string(repo_file(rel)).expect("the repository file is readable")
+}
+
+/// Writes `text` to `dir/name` and returns the path.
+fn write(dir: &Path, name: &str, text: &str) -> PathBuf {
+    let path = dir.join(name);
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+/// Every file under `dir`, recursively, sorted.
+fn files_under(dir: &Path) -> Vec<PathBuf> {
+    let mut files = Vec::new();
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return files;
+    };
+    for entry in entries {
+        let path = entry.unwrap().path();
+        if path.is_dir() {
+            files.extend(files_under(&path));
+        } else {
+            files.push(path);
+        }
+    }
+    files.sort();
+    files
+}
+
+/// The promise for bad input: exit code 2, no panic, one line on stderr
+/// naming `file`, and `place` (a line/column marker) when given.
+fn assert_bad_input(out: &Output, file: &Path, place: Option<&str>) {
+    assert_exit_2_naming(out, file);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(
+        stderr.trim_end().lines().count(),
+        1,
+        "not one line:\n{stderr}"
+    );
+    if let Some(place) = place {
+        assert!(stderr.contains(place), "does not say {place:?}:\n{stderr}");
+    }
+}
+
+/// The core of the promise: exit code 2, no panic, `file` named on stderr.
+fn assert_exit_2_naming(out: &Output, file: &Path) {
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(!stderr.contains("panicked"), "a panic:\n{stderr}");
+    assert_eq!(out.status.code(), Some(2), "exit code, stderr:\n{stderr}");
+    let name = file.display().to_string();
+    assert!(stderr.contains(&name), "does not name {name}:\n{stderr}");
+}
+
+/// Replaces line `line` (1-based) of `text` by `edit(line)`.
+fn edit_line(text: &str, line: usize, edit: impl Fn(&str) -> String) -> String {
+    let mut lines: Vec<String> = text.lines().map(str::to_owned).collect();
+    lines[line - 1] = edit(&lines[line - 1]);
+    lines.join("\n") + "\n"
+}
+
+/// Splits a line into cells: at `sep`, or at whitespace when `None`.
+fn cells(line: &str, sep: Option<char>) -> Vec<String> {
+    match sep {
+        Some(c) => line.split(c).map(str::to_owned).collect(),
+        None => line.split_whitespace().map(str::to_owned).collect(),
+    }
+}
+
+fn join(cells: &[String], sep: Option<char>) -> String {
+    cells.join(&sep.unwrap_or(' ').to_string())
+}
+
+/// Sets cell `column` (1-based) of line `line` to `value`.
+fn set_cell(text: &str, line: usize, column: usize, sep: Option<char>, value: &str) -> String {
+    edit_line(text, line, |l| {
+        let mut row = cells(l, sep);
+        row[column - 1] = value.to_owned();
+        join(&row, sep)
+    })
+}
+
+/// Removes cell `column` (1-based) from every line from `first_line` on.
+fn drop_column(text: &str, first_line: usize, column: usize, sep: Option<char>) -> String {
+    let lines: Vec<String> = text
+        .lines()
+        .enumerate()
+        .map(|(i, l)| {
+            if i + 1 < first_line {
+                return l.to_owned();
+            }
+            let mut row = cells(l, sep);
+            row.remove(column - 1);
+            join(&row, sep)
+        })
+        .collect();
+    lines.join("\n") + "\n"
+}
+
+/// The first `lines` lines of `text` and the first `chars` characters of
+/// the next one, as a file cut short by a full disk or a killed writer.
+fn truncated(text: &str, lines: usize, chars: usize) -> String {
+    let mut kept: String = text.lines().take(lines).map(|l| format!("{l}\n")).collect();
+    kept.extend(text.lines().nth(lines).unwrap().chars().take(chars));
+    kept
+}
+
+// ---------------------------------------------------------------------------
+// wetbed post --format csv
+
+/// 160 fluid particles on a 5 mm lattice at the gate (40 x 4), one row each:
+/// header on line 1, particle `id` on line `id + 2`, columns
+/// `id,x,y,vx,vy,p,rho,kind` (y is column 3).
+fn lattice_csv() -> String {
+    let d = 0.005;
+    let mut text = String::from("id,x,y,vx,vy,p,rho,kind\n");
+    for id in 0..160 {
+        let (i, j) = (id / 4, id % 4);
+        let x = 0.4 + d * (f64::from(i) + 0.5);
+        let y = d * (f64::from(j) + 0.5);
+        text.push_str(&format!("{id},{x},{y},0,0,0,1000,0\n"));
+    }
+    text
+}
+
+/// `wetbed post --format csv` on a folder holding `a.csv` = `csv`; returns
+/// the output, the csv's path and the files the command left in the folder.
+fn post_csv(csv: &str) -> (Output, PathBuf, Vec<PathBuf>) {
+    let dir = tempfile::tempdir().unwrap();
+    let file = write(dir.path(), "a.csv", csv);
+    let times = write(dir.path(), "times.txt", "a.csv 0.15\n");
+    let out = post_csv_at(dir.path(), &times);
+    let mut left = files_under(dir.path());
+    left.retain(|f| f != &file && f != &times);
+    (out, file, left)
+}
+
+fn post_csv_at(dir: &Path, times: &Path) -> Output {
+    let args = [
+        "post",
+        "--format",
+        "csv",
+        "--columns",
+        "x=x,y=y,id=id,kind=kind,fluid=0",
+        "--shift",
+        "0",
+        "--reference",
+        "stoker:0.15",
+        "--tank",
+        "0,2",
+        "--times",
+    ];
+    output(wetbed(&args).arg(times).arg(dir))
+}
+
+/// Feeds `csv` and checks the bad-input promise, including no output files.
+fn assert_csv_rejected(csv: &str, place: Option<&str>) {
+    let (out, file, left) = post_csv(csv);
+    assert_bad_input(&out, &file, place);
+    assert!(left.is_empty(), "partial output left: {left:?}");
+}
+
+#[test]
+fn csv_lattice_is_read() {
+    let (out, _, left) = post_csv(&lattice_csv());
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(
+        left.iter().any(|f| f.ends_with("post/metrics.json")),
+        "{left:?}"
+    );
+}
+
+#[test]
+fn csv_empty_file() {
+    assert_csv_rejected("", None);
+}
+
+#[test]
+fn csv_truncated_row() {
+    assert_csv_rejected(&truncated(&lattice_csv(), 100, 12), Some("line 101"));
+}
+
+#[test]
+fn csv_wrong_delimiter() {
+    assert_csv_rejected(&lattice_csv().replace(',', "|"), Some("line 1"));
+}
+
+#[test]
+fn csv_missing_column() {
+    let text = drop_column(&lattice_csv(), 1, 3, Some(','));
+    assert_csv_rejected(&text, Some("no column \"y\""));
+}
+
+#[test]
+fn csv_non_numeric_cell() {
+    let text = set_cell(&lattice_csv(), 5, 3, Some(','), "abc");
+    assert_csv_rejected(&text, Some("line 5, column 3"));
+}
+
+#[test]
+fn csv_nan_and_inf_cells() {
+    for value in ["NaN", "inf", "-inf"] {
+        assert_csv_rejected(&set_cell(&lattice_csv(), 5, 3, Some(','), value), None);
+    }
+}
+
+#[test]
+#[ignore = "defect: a NaN/inf position is reported by particle row (`particle 3 (row 4)`), not by the file's line and column"]
+fn csv_nan_cell_names_line_and_column() {
+    let text = set_cell(&lattice_csv(), 5, 3, Some(','), "NaN");
+    assert_csv_rejected(&text, Some("line 5, column 3"));
+}
+
+#[test]
+#[ignore = "defect: a duplicated particle id is accepted (post succeeds)"]
+fn csv_duplicated_particle_id() {
+    let text = set_cell(&lattice_csv(), 6, 1, Some(','), "3");
+    assert_csv_rejected(&text, Some("line 6"));
+}
+
+#[test]
+fn csv_zero_fluid_particles() {
+    let text = lattice_csv().replace(",1000,0\n", ",1000,1\n");
+    assert_csv_rejected(&text, None);
+}
+
+#[test]
+#[ignore = "defect: a directory named like a dump exits 1 (internal), not 2, and repeats `Is a directory` twice"]
+fn csv_directory_instead_of_a_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("a.csv");
+    std::fs::create_dir(&file).unwrap();
+    let times = write(dir.path(), "times.txt", "a.csv 0.15\n");
+    assert_bad_input(&post_csv_at(dir.path(), &times), &file, None);
+}
+
+// ---------------------------------------------------------------------------
+// wetbed post --format dualsphysics-csv
+
+/// The DualSPHysics fixture: time on line 2, header on line 4, boundary
+/// rows on lines 5-6, fluid rows (Type 3) from line 7; `;`-separated,
+/// Pos.x is column 1, Idp column 4, Press column 9.
+fn dualsphysics_csv() -> String {
+    read_repo_file("postproc/tests/fixtures/dualsphysics/partfluid_0005.csv")
+}
+
+/// Feeds `csv` as a folder's one DualSPHysics file and checks the
+/// bad-input promise, including no output files.
+fn assert_dualsphysics_rejected(csv: &str, place: Option<&str>) {
+    let dir = tempfile::tempdir().unwrap();
+    let file = write(dir.path(), "partfluid_0005.csv", csv);
+    let out = post_dualsphysics(dir.path());
+    assert_bad_input(&out, &file, place);
+    assert_eq!(files_under(dir.path()), vec![file], "partial output left");
+}
+
+fn post_dualsphysics(dir: &Path) -> Output {
+    let args = [
+        "post",
+        "--format",
+        "dualsphysics-csv",
+        "--tank",
+        "0,2",
+        "--reference",
+        "stoker:0.219",
+    ];
+    output(wetbed(&args).arg(dir))
+}
+
+#[test]
+fn dualsphysics_empty_file() {
+    assert_dualsphysics_rejected("", Some("line 1"));
+}
+
+#[test]
+fn dualsphysics_truncated_row() {
+    let text = truncated(&dualsphysics_csv(), 20, 30);
+    assert_dualsphysics_rejected(&text, Some("line 21"));
+}
+
+#[test]
+fn dualsphysics_wrong_delimiter() {
+    let text = dualsphysics_csv().replace(';', ",");
+    assert_dualsphysics_rejected(&text, Some("line 2, column 1"));
+}
+
+#[test]
+fn dualsphysics_missing_column() {
+    let text = drop_column(&dualsphysics_csv(), 4, 9, Some(';'));
+    assert_dualsphysics_rejected(&text, Some("no column \"Press [Pa]\""));
+}
+
+#[test]
+fn dualsphysics_non_numeric_cell() {
+    let text = set_cell(&dualsphysics_csv(), 7, 1, Some(';'), "abc");
+    assert_dualsphysics_rejected(&text, Some("line 7, column 1"));
+}
+
+#[test]
+fn dualsphysics_nan_and_inf_cells() {
+    for value in ["NaN", "inf"] {
+        let text = set_cell(&dualsphysics_csv(), 7, 1, Some(';'), value);
+        assert_dualsphysics_rejected(&text, None);
+    }
+}
+
+#[test]
+#[ignore = "defect: a NaN/inf position is reported by fluid row (`particle 0 (row 1)`), not by the file's line 7"]
+fn dualsphysics_nan_cell_names_line_and_column() {
+    let text = set_cell(&dualsphysics_csv(), 7, 1, Some(';'), "NaN");
+    assert_dualsphysics_rejected(&text, Some("line 7, column 1"));
+}
+
+#[test]
+#[ignore = "defect: a duplicated Idp is accepted (post succeeds)"]
+fn dualsphysics_duplicated_particle_id() {
+    let text = set_cell(&dualsphysics_csv(), 8, 4, Some(';'), "0");
+    assert_dualsphysics_rejected(&text, Some("line 8"));
+}
+
+#[test]
+fn dualsphysics_zero_fluid_particles() {
+    let text = dualsphysics_csv().replace(";3;\n", ";0;\n");
+    assert_dualsphysics_rejected(&text, None);
+}
+
+#[test]
+#[ignore = "defect: a directory named like a dump exits 1 (internal), not 2"]
+fn dualsphysics_directory_instead_of_a_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("partfluid_0005.csv");
+    std::fs::create_dir(&file).unwrap();
+    assert_bad_input(&post_dualsphysics(dir.path()), &file, None);
+}
+
+// ---------------------------------------------------------------------------
+// wetbed reference show / verify
+
+/// A real SPHERIC archive profile (CRLF, two columns x y in cm, 71 lines).
+fn spheric_profile() -> String {
+    read_repo_file("reference/data/spheric-test5/d38_3.dat")
+}
+
+/// `wetbed reference show` on a `d38_3.dat` holding `text`, checked
+/// against the bad-input promise (`place` as `:LINE:COLUMN`).
+fn assert_profile_rejected(text: &str, place: Option<&str>) {
+    let dir = tempfile::tempdir().unwrap();
+    let file = write(dir.path(), "d38_3.dat", text);
+    let out = output(wetbed(&["reference", "show"]).arg(&file));
+    assert_bad_input(&out, &file, place);
+    assert_eq!(files_under(dir.path()), vec![file], "output left");
+}
+
+#[test]
+fn profile_empty_file() {
+    assert_profile_rejected("", Some(":1:1:"));
+}
+
+#[test]
+fn profile_truncated_line() {
+    let text = truncated(&spheric_profile(), 2, 6);
+    assert_profile_rejected(&text, Some(":3:1:"));
+}
+
+#[test]
+fn profile_wrong_delimiter() {
+    let text = spheric_profile().replace("    ", ";");
+    assert_profile_rejected(&text, Some(":1:"));
+}
+
+#[test]
+fn profile_missing_column() {
+    let text = drop_column(&spheric_profile(), 1, 2, None);
+    assert_profile_rejected(&text, Some(":1:1:"));
+}
+
+#[test]
+fn profile_non_numeric_nan_and_inf_cells() {
+    for value in ["abc", "NaN", "inf"] {
+        let text = set_cell(&spheric_profile(), 3, 1, None, value);
+        assert_profile_rejected(&text, Some(":3:1:"));
+    }
+}
+
+/// The profile's analogue of a duplicated id: the same label twice.
+#[test]
+fn profile_given_twice() {
+    let dir = tempfile::tempdir().unwrap();
+    for sub in ["a", "b"] {
+        std::fs::create_dir(dir.path().join(sub)).unwrap();
+        write(&dir.path().join(sub), "d38_3.dat", &spheric_profile());
+    }
+    let list = format!("{0}/a/d38_3.dat,{0}/b/d38_3.dat", dir.path().display());
+    let out = output(&mut wetbed(&["reference", "show", &list]));
+    assert_bad_input(&out, &dir.path().join("b/d38_3.dat"), None);
+}
+
+#[test]
+fn profile_folder_without_profiles() {
+    let dir = tempfile::tempdir().unwrap();
+    let folder = dir.path().join("d38_3.dat");
+    std::fs::create_dir(&folder).unwrap();
+    let out = output(wetbed(&["reference", "show"]).arg(&folder));
+    assert_bad_input(&out, &folder, None);
+}
+
+#[test]
+fn verify_missing_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("d38_3.dat");
+    let out = output(wetbed(&["reference", "verify"]).arg(&file));
+    assert_exit_2_naming(&out, &file);
+}
+
+#[test]
+#[ignore = "defect: `reference verify` of a missing file prints two lines (the file's error, then `1 of 1 files could not be read`)"]
+fn verify_missing_file_in_one_line() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("d38_3.dat");
+    let out = output(wetbed(&["reference", "verify"]).arg(&file));
+    assert_bad_input(&out, &file, None);
+}
+
+/// `verify` judges bytes, so an empty or cut file is a verdict, not an error.
+#[test]
+fn verify_calls_empty_and_truncated_files_modified() {
+    let dir = tempfile::tempdir().unwrap();
+    for text in [String::new(), truncated(&spheric_profile(), 2, 6)] {
+        let file = write(dir.path(), "d38_3.dat", &text);
+        let out = output(wetbed(&["reference", "verify"]).arg(&file));
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let stdout = String::from_utf8_lossy(&out.stdout);
+        assert!(stdout.contains("modified (d38_3)"), "{stdout}");
+    }
+}
+
+#[test]
+#[ignore = "defect: `reference verify` of a folder without profile files prints nothing and exits 0 (`show` exits 2)"]
+fn verify_folder_without_profiles() {
+    let dir = tempfile::tempdir().unwrap();
+    let folder = dir.path().join("d38_3.dat");
+    std::fs::create_dir(&folder).unwrap();
+    let out = output(wetbed(&["reference", "verify"]).arg(&folder));
+    assert_bad_input(&out, &folder, None);
+}
+
+// ---------------------------------------------------------------------------
+// wetbed run --case
+
+/// `wetbed run --case FILE` with a case file named `name` holding `text`;
+/// checked against the bad-input promise, and the run directory must not
+/// hold any file.
+fn assert_case_rejected(name: &str, text: &str, place: Option<&str>) {
+    let dir = tempfile::tempdir().unwrap();
+    let file = write(dir.path(), name, text);
+    let run = dir.path().join("run");
+    let out = run_case(&file, &run);
+    assert_bad_input(&out, &file, place);
+    assert!(files_under(&run).is_empty(), "partial output in {run:?}");
+}
+
+fn run_case(case: &Path, run: &Path) -> Output {
+    output(
+        wetbed(&["run", "--quiet", "--out"])
+            .arg(run)
+            .arg("--case")
+            .arg(case),
+    )
+}
+
+/// An empty case file is the default case (contract 1: every field has a
+/// default), so it runs; here at the coarsest resolution for 1 ms.
+#[test]
+fn case_empty_file_is_the_default_case() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = write(dir.path(), "case.toml", "");
+    let run = dir.path().join("run");
+    let args = ["run", "--quiet", "--res", "1", "--t-end", "0.001", "--out"];
+    let out = output(wetbed(&args).arg(&run).arg("--case").arg(&file));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let manifest = std::fs::read_to_string(run.join("run.json")).unwrap();
+    assert!(manifest.contains("\"depth\": 0.018"), "{manifest}");
+}
+
+#[test]
+fn case_truncated_file() {
+    assert_case_rejected(
+        "case.toml",
+        "depth = 0.038\nres = ",
+        Some("line 2, column 7"),
+    );
+}
+
+#[test]
+fn case_wrong_delimiter() {
+    assert_case_rejected("case.toml", "depth: 0.038\n", Some("line 1"));
+}
+
+/// A run.json is a case file through its `case` key; without it, a key is missing.
+#[test]
+fn case_missing_key_in_run_json() {
+    let text = "{\n  \"format_version\": 1\n}\n";
+    assert_case_rejected("run.json", text, Some("missing field `case`"));
+}
+
+#[test]
+fn case_non_numeric_value() {
+    let text = "res = 4\ndepth = \"abc\"\n";
+    assert_case_rejected("case.toml", text, Some("line 2, column 9"));
+}
+
+#[test]
+fn case_nan_and_inf_values() {
+    for (text, key) in [
+        ("depth = nan\n", "`depth`"),
+        ("c0 = inf\n", "`c0`"),
+        ("q1 = -inf\n", "`q1`"),
+    ] {
+        assert_case_rejected("case.toml", text, Some(key));
+    }
+}
+
+/// The case's analogue of a duplicated id: a key given twice.
+#[test]
+fn case_duplicated_key() {
+    let text = "depth = 0.038\ndepth = 0.018\n";
+    assert_case_rejected("case.toml", text, Some("line 2, column 1"));
+}
+
+#[test]
+fn case_directory_instead_of_a_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let folder = dir.path().join("case.toml");
+    std::fs::create_dir(&folder).unwrap();
+    let run = dir.path().join("run");
+    assert_bad_input(&run_case(&folder, &run), &folder, None);
+    assert!(files_under(&run).is_empty());
+}
+
+// ---------------------------------------------------------------------------
+// wetbed study --matrix FILE --dry-run
+
+/// A valid one-axis matrix over a fixed table (the fixed keys on lines 2-3,
+/// the axis values on line 7).
+const MATRIX: &str =
+    "[fixed]\nres = 4\nc0 = 12.1\n\n[[axis]]\nname = \"eos\"\nvalues = [\"morris\", \"tait\"]\n";
+
+/// `wetbed study --matrix FILE --dry-run` on a matrix holding `text`.
+fn dry_run(text: &str) -> (Output, PathBuf, tempfile::TempDir) {
+    let dir = tempfile::tempdir().unwrap();
+    let file = write(dir.path(), "m.toml", text);
+    let out = output(wetbed(&["study", "--dry-run", "--matrix"]).arg(&file));
+    (out, file, dir)
+}
+
+fn assert_matrix_rejected(text: &str, place: Option<&str>) {
+    let (out, file, _dir) = dry_run(text);
+    assert_bad_input(&out, &file, place);
+}
+
+#[test]
+fn matrix_valid_lists_its_cases() {
+    let (out, _, _dir) = dry_run(MATRIX);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert_eq!(String::from_utf8_lossy(&out.stdout).lines().count(), 2);
+}
+
+#[test]
+fn matrix_truncated_file() {
+    let text = &MATRIX[..MATRIX.len() - 10];
+    assert_matrix_rejected(text, Some(":7:"));
+}
+
+#[test]
+fn matrix_wrong_delimiter() {
+    assert_matrix_rejected(&MATRIX.replace("res = 4", "res: 4"), Some(":2:"));
+}
+
+#[test]
+fn matrix_missing_key() {
+    assert_matrix_rejected(
+        &MATRIX.replace("name = \"eos\"\n", ""),
+        Some("missing field `name`"),
+    );
+}
+
+#[test]
+fn matrix_non_numeric_nan_and_inf_values() {
+    for value in ["\"four\"", "nan", "inf"] {
+        assert_matrix_rejected(&MATRIX.replace("res = 4", &format!("res = {value}")), None);
+        assert_matrix_rejected(&MATRIX.replace("c0 = 12.1", &format!("c0 = {value}")), None);
+    }
+}
+
+#[test]
+#[ignore = "defect: a bad [fixed] value is placed at the table header (:1:1), not at its line"]
+fn matrix_non_numeric_value_names_its_line() {
+    assert_matrix_rejected(&MATRIX.replace("res = 4", "res = \"four\""), Some(":2:"));
+}
+
+#[test]
+#[ignore = "defect: `c0 = nan` or `inf` in [fixed] reads as `invalid type: null, expected f64` at :1:1"]
+fn matrix_nan_value_is_named() {
+    assert_matrix_rejected(&MATRIX.replace("c0 = 12.1", "c0 = nan"), Some(":3:"));
+    assert_matrix_rejected(&MATRIX.replace("c0 = 12.1", "c0 = inf"), Some("c0"));
+}
+
+/// The matrix's analogue of a duplicated id: two cases with one id.
+#[test]
+fn matrix_duplicated_case_id() {
+    let (out, _, _dir) = dry_run(&MATRIX.replace("\"tait\"", "\"morris\""));
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{stderr}");
+    assert!(stderr.contains("share the id `morris`"), "{stderr}");
+}
+
+#[test]
+#[ignore = "defect: the duplicated-case-id message names the matrix `m`, not its file"]
+fn matrix_duplicated_case_id_names_the_file() {
+    assert_matrix_rejected(&MATRIX.replace("\"tait\"", "\"morris\""), None);
+}
+
+#[test]
+fn matrix_directory_instead_of_a_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let folder = dir.path().join("m.toml");
+    std::fs::create_dir(&folder).unwrap();
+    let out = output(wetbed(&["study", "--dry-run", "--matrix"]).arg(&folder));
+    assert_bad_input(&out, &folder, None);
+}
+
+/// A rejected matrix leaves no study directory behind.
+#[test]
+fn matrix_rejected_before_the_study_directory_is_touched() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = write(
+        dir.path(),
+        "m.toml",
+        &MATRIX.replace("res = 4", "res = \"four\""),
+    );
+    let study = dir.path().join("study");
+    let out = output(
+        wetbed(&["study", "--out"])
+            .arg(&study)
+            .arg("--matrix")
+            .arg(&file),
+    );
+    assert_bad_input(&out, &file, None);
+    assert!(files_under(&study).is_empty(), "{:?}", files_under(&study));
+}
