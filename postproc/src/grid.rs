@@ -295,9 +295,16 @@ fn interpolate_row(
 ) {
     let k = values.names.len();
     let y = spec.y(j);
+    let [bx0, bx1, by0, by1] = mesh.bbox;
+    if y < by0 || y > by1 {
+        return; // the whole row is outside the triangulation
+    }
     let mut last_face: Option<usize> = None;
     for i in 0..spec.nx {
         let point = Point2::new(spec.x(i), y);
+        if point.x < bx0 || point.x > bx1 {
+            continue;
+        }
         let slot = &mut row[i * k..(i + 1) * k];
         let walk = last_face.map_or(Walk::Unknown, |f| short_walk(mesh, f, [point.x, point.y]));
         let inside = match walk {

@@ -96,6 +96,8 @@ pub struct FluidMesh {
     pub(crate) across: Vec<[u32; 3]>,
     /// Per vertex index: its position, m.
     pub(crate) positions: Vec<[f64; 2]>,
+    /// Bounding box of the vertices `[x0, x1, y0, y1]`, m: nothing outside is fluid.
+    pub(crate) bbox: [f64; 4],
 }
 
 /// spade's index of the outer face.
@@ -170,6 +172,22 @@ pub fn triangulate(
         });
         fluid[f] = is_fluid_triangle(vs.map(|v| positions[v]), parents, radius);
     }
+    let bbox = positions.iter().fold(
+        [
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+        ],
+        |b, p| {
+            [
+                b[0].min(p[0]),
+                b[1].max(p[0]),
+                b[2].min(p[1]),
+                b[3].max(p[1]),
+            ]
+        },
+    );
     Ok(FluidMesh {
         tri,
         fluid,
@@ -177,6 +195,7 @@ pub fn triangulate(
         corners,
         across,
         positions,
+        bbox,
     })
 }
 
