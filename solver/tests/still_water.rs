@@ -3,7 +3,6 @@
 //! count unchanged (SPEC "must show" 1).
 
 use wetbed_solver::constants::{GRAVITY, RHO0};
-use wetbed_solver::walls::WallModel;
 use wetbed_solver::{CaseConfig, EosKind, Geometry, IntegratorKind, Simulation};
 
 /// Column height H, m.
