@@ -239,8 +239,10 @@ impl Simulation {
         lap(&mut self.counters.neighbour_search_s, now);
     }
 
-    /// Packs the pair data from the current state (EOS included).
-    fn pack(&mut self) {
+    /// Packs the pair data from the current state; the EOS terms (pressure
+    /// factors, sound speed) only when `with_pressure` (the momentum pass:
+    /// the continuity pass reads positions, velocities, h, m and volumes).
+    fn pack(&mut self, with_pressure: bool) {
         let now = Instant::now();
         let (p, eos, split) = (&self.particles, self.eos.as_ref(), self.split);
         self.data
@@ -249,8 +251,11 @@ impl Simulation {
             .with_min_len(1024)
             .for_each(|(i, d)| {
                 let rho = p.rho[i];
-                let pressure = eos.pressure(rho);
-                let [alpha, beta, gamma, delta] = split.factors(pressure, rho);
+                let (c, [alpha, beta, gamma, delta]) = if with_pressure {
+                    (eos.sound_speed(rho), split.factors(eos.pressure(rho), rho))
+                } else {
+                    (0.0, [0.0; 4])
+                };
                 *d = PairData {
                     x: p.x[i],
                     y: p.y[i],
@@ -260,7 +265,7 @@ impl Simulation {
                     m: p.m[i],
                     vol: p.m[i] / rho,
                     rho,
-                    c: eos.sound_speed(rho),
+                    c,
                     alpha,
                     beta,
                     gamma,
@@ -273,7 +278,7 @@ impl Simulation {
     /// The continuity pass at the current state: drho/dt by Eq. (1) and
     /// dh/dt by Eq. (17). Needs a [`Simulation::sort`] since the last drift.
     pub(crate) fn continuity_rates(&mut self) {
-        self.pack();
+        self.pack(false);
         let now = Instant::now();
         pair_sums(
             &self.kernel,
@@ -300,7 +305,7 @@ impl Simulation {
     /// The momentum pass at the current state for time t: Eq. (15), the
     /// walls and gravity. Needs a [`Simulation::sort`] since the last drift.
     pub(crate) fn momentum_rates(&mut self, t: f64) {
-        self.pack();
+        self.pack(true);
         let mut now = Instant::now();
         pair_sums(
             &self.kernel,
