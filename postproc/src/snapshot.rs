@@ -168,3 +168,23 @@ pub(crate) fn min_max(v: &[f64]) -> (f64, f64) {
             (lo.min(x), hi.max(x))
         })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A 10 x 10 lattice at 0.01 m, sheared so rows are 0.012 m apart:
+    /// every nearest neighbour is the horizontal one, 0.01 m away.
+    #[test]
+    fn the_spacing_estimate_is_the_median_nearest_neighbour() {
+        let (x, y): (Vec<f64>, Vec<f64>) = (0..100)
+            .map(|k| {
+                (
+                    (k % 10) as f64 * 0.01 + (k / 10) as f64 * 0.003,
+                    (k / 10) as f64 * 0.012,
+                )
+            })
+            .unzip();
+        assert!((Snapshot::at_rest(0.0, x, y).estimate_spacing() - 0.01).abs() < 1e-12);
+    }
+}

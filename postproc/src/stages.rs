@@ -10,8 +10,11 @@ use std::time::Instant;
 /// (SPEC 5.1); at 1.0 a neighbour at d0 covers +-60 degrees, so a lattice
 /// jittered by 0.1 d0 per axis (neighbours up to 1.2 d0 away, still +-53
 /// degrees) keeps its interior covered, and the fluid region (the union of
-/// the disks) is the lattice grown by one spacing, as a surface particle's
-/// own area reaches d0/2 and its circle d0 further.
+/// the disks) is the particle lattice grown by r. A lattice's physical
+/// surface lies d0/2 beyond its outer particle centres, so the region
+/// stands r - d0/2 = d0/2 proud of it (4.75 mm at res 4 of d = 38 mm);
+/// smaller radii shrink that but cover a disordered interior less surely
+/// (the d38 res-4 run: mean error 0.121 at r = d0, 0.137 at 0.75 d0).
 pub const ARC_RADIUS_D0: f64 = 1.0;
 
 /// Default dummy spacing along the arcs in units of d0: 0.5 (SPEC 5.2 asks

@@ -49,7 +49,7 @@ impl DumpFormat {
 /// One dump of a run: where it is and at which time.
 #[derive(Debug, Clone, PartialEq)]
 pub struct DumpRef {
-    /// Simulation time, s (`None` for a DualSPHysics CSV before it is read).
+    /// Simulation time, s (from run.json, `--times`, or the DualSPHysics CSV itself).
     pub time: f64,
     /// The file.
     pub path: PathBuf,
