@@ -25,6 +25,7 @@ pub struct BenchSolverArgs {
     json: bool,
 }
 
+/// Runs the benchmark for each thread count and prints a table or JSON lines.
 pub fn execute(args: BenchSolverArgs) -> anyhow::Result<()> {
     if args.threads == Some(0) || args.steps == 0 || args.res == 0 {
         return Err(bad_input("--threads, --steps and --res must be at least 1"));

@@ -184,6 +184,7 @@ impl ProgressSink for Bar {
     }
 }
 
+/// Runs the case, showing a progress bar; a blow-up exits through `exit::blow_up` (code 3).
 pub fn execute(args: RunArgs) -> anyhow::Result<()> {
     let case = args.case()?;
     let d0 = case.d0();
