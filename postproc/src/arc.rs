@@ -117,59 +117,109 @@ pub fn uncovered_arcs(covered: &mut Vec<(f64, f64)>) -> Vec<(f64, f64)> {
 /// interior of a square lattice to be covered. Runs in parallel.
 pub fn detect_boundary(snap: &Snapshot, walls: &Walls, radius: f64) -> Boundary {
     let grid = CellGrid::new(&snap.x, &snap.y, 2.0 * radius);
-    let arcs = (0..snap.len())
+    let mut arcs = (0..snap.len())
         .into_par_iter()
-        .fold(
-            || (Vec::new(), Vec::new()),
-            |(mut arcs, mut covered): (Vec<FreeArc>, Vec<(f64, f64)>), i| {
-                covered.clear();
-                covering_arcs(snap, walls, &grid, radius, i, &mut covered);
-                for (start, width) in uncovered_arcs(&mut covered) {
-                    arcs.push(FreeArc {
+        .fold(Scratch::default, |mut scratch, i| {
+            neighbour_offsets(snap, &grid, radius, i, &mut scratch.offsets);
+            let centre = [snap.x[i], snap.y[i]];
+            let near_wall = walls
+                .segments
+                .iter()
+                .any(|seg| Walls::facing_interval(seg, centre, radius).is_some());
+            if near_wall || !surely_covered(&scratch.offsets, radius) {
+                covering_arcs(
+                    &scratch.offsets,
+                    walls,
+                    centre,
+                    radius,
+                    &mut scratch.covered,
+                );
+                for (start, width) in uncovered_arcs(&mut scratch.covered) {
+                    scratch.arcs.push(FreeArc {
                         particle: i as u32,
                         start,
                         width,
                     });
                 }
-                (arcs, covered)
-            },
-        )
-        .map(|(arcs, _)| arcs)
+            }
+            scratch
+        })
+        .map(|scratch| scratch.arcs)
         .reduce(Vec::new, |mut a, b| {
             a.extend(b);
             a
         });
-    let mut arcs = arcs;
     arcs.sort_by_key(|a| a.particle);
     Boundary { radius, arcs }
 }
 
-/// The arcs of particle i's circle covered by its neighbours and walls.
-fn covering_arcs(
+/// Per-thread buffers of [`detect_boundary`].
+#[derive(Default)]
+struct Scratch {
+    arcs: Vec<FreeArc>,
+    offsets: Vec<[f64; 2]>,
+    covered: Vec<(f64, f64)>,
+}
+
+/// Offsets (m) from particle i to every other particle closer than 2 r
+/// (duplicates at distance 0 say nothing about directions and are left out).
+fn neighbour_offsets(
     snap: &Snapshot,
-    walls: &Walls,
     grid: &CellGrid,
     radius: f64,
     i: usize,
-    covered: &mut Vec<(f64, f64)>,
+    out: &mut Vec<[f64; 2]>,
 ) {
+    out.clear();
     let (xi, yi) = (snap.x[i], snap.y[i]);
     grid.for_each_near(xi, yi, |j| {
-        if j == i {
-            return;
-        }
         let (dx, dy) = (snap.x[j] - xi, snap.y[j] - yi);
         let d2 = dx * dx + dy * dy;
-        if d2 == 0.0 || d2 >= 4.0 * radius * radius {
-            return; // a duplicate says nothing about directions; a far one covers nothing
-        }
-        let d = d2.sqrt();
-        if let Some(half) = covered_half_angle(radius, radius, d) {
-            covered.push((dy.atan2(dx) - half, 2.0 * half));
+        if j != i && d2 > 0.0 && d2 < 4.0 * radius * radius {
+            out.push([dx, dy]);
         }
     });
+}
+
+/// A trig-free shortcut for interior particles: true when every point
+/// where the circle meets a neighbour's circle lies strictly inside some
+/// other neighbour's disk. An uncovered gap would end at such a point
+/// left uncovered, so a true answer proves the circle fully covered; a
+/// false one only sends the particle to the exact interval merge.
+fn surely_covered(offsets: &[[f64; 2]], radius: f64) -> bool {
+    let r2 = radius * radius;
+    let inside = |p: [f64; 2], skip: usize| {
+        offsets.iter().enumerate().any(|(l, c)| {
+            l != skip && (p[0] - c[0]).powi(2) + (p[1] - c[1]).powi(2) < r2 * (1.0 - 1e-12)
+        })
+    };
+    !offsets.is_empty()
+        && offsets.iter().enumerate().all(|(j, c)| {
+            // Equal circles meet on the perpendicular bisector of the centres.
+            let d2 = c[0] * c[0] + c[1] * c[1];
+            let h = (r2 / d2 - 0.25).sqrt();
+            let (mx, my) = (0.5 * c[0], 0.5 * c[1]);
+            inside([mx - h * c[1], my + h * c[0]], j) && inside([mx + h * c[1], my - h * c[0]], j)
+        })
+}
+
+/// The arcs of a circle (radius r, at `centre`) covered by the neighbours
+/// at `offsets` (Eq. of SPEC 5.1 via [`covered_half_angle`]) and by the walls.
+fn covering_arcs(
+    offsets: &[[f64; 2]],
+    walls: &Walls,
+    centre: [f64; 2],
+    radius: f64,
+    covered: &mut Vec<(f64, f64)>,
+) {
+    covered.clear();
+    for &[dx, dy] in offsets {
+        if let Some(half) = covered_half_angle(radius, radius, dx.hypot(dy)) {
+            covered.push((dy.atan2(dx) - half, 2.0 * half));
+        }
+    }
     for seg in &walls.segments {
-        if let Some(arc) = Walls::facing_interval(seg, [xi, yi], radius) {
+        if let Some(arc) = Walls::facing_interval(seg, centre, radius) {
             covered.push(arc);
         }
     }
@@ -210,6 +260,43 @@ mod tests {
         assert_eq!(gaps.len(), 1);
         assert!((gaps[0].0 - deg(20.0)).abs() < 1e-12 && (gaps[0].1 - deg(350.0)).abs() < 1e-12);
         assert_eq!(uncovered_arcs(&mut Vec::new()), vec![(0.0, TAU)]);
+    }
+
+    /// The shortcut agrees with the exact merge: four neighbours at r
+    /// (+-60 degrees each) close the circle; drop one and a gap opens.
+    #[test]
+    fn the_shortcut_agrees_with_the_merge() {
+        let four = [[1.0, 0.0], [0.0, 1.0], [-1.0, 0.0], [0.0, -1.0]];
+        assert!(surely_covered(&four, 1.0));
+        assert!(!surely_covered(&four[..3], 1.0));
+        let mut covered = Vec::new();
+        covering_arcs(&four[..3], &Walls::none(), [0.0, 0.0], 1.0, &mut covered);
+        assert_eq!(uncovered_arcs(&mut covered).len(), 1);
+        assert!(!surely_covered(&[], 1.0));
+    }
+
+    /// On the deformed, jittered bench snapshot the shortcut changes
+    /// nothing: the arcs equal those of the exact merge for every particle.
+    #[test]
+    fn the_shortcut_changes_no_arc_of_a_real_snapshot() {
+        let (snap, walls) = crate::bench::synthetic_snapshot();
+        let r = crate::bench::BENCH_D0;
+        let fast = detect_boundary(&snap, &walls, r);
+        let grid = CellGrid::new(&snap.x, &snap.y, 2.0 * r);
+        let (mut offsets, mut covered, mut exact) = (Vec::new(), Vec::new(), Vec::new());
+        for i in 0..snap.len() {
+            neighbour_offsets(&snap, &grid, r, i, &mut offsets);
+            covering_arcs(&offsets, &walls, [snap.x[i], snap.y[i]], r, &mut covered);
+            for (start, width) in uncovered_arcs(&mut covered) {
+                exact.push(FreeArc {
+                    particle: i as u32,
+                    start,
+                    width,
+                });
+            }
+        }
+        assert!(exact.len() > 1000);
+        assert_eq!(fast.arcs, exact);
     }
 
     /// Overlapping arcs that together close the circle leave nothing.
