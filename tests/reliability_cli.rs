@@ -450,7 +450,6 @@ fn verify_missing_file() {
 }
 
 #[test]
-#[ignore = "defect: `reference verify` of a missing file prints two lines (the file's error, then `1 of 1 files could not be read`)"]
 fn verify_missing_file_in_one_line() {
     let dir = tempfile::tempdir().unwrap();
     let file = dir.path().join("d38_3.dat");
@@ -476,7 +475,6 @@ fn verify_calls_empty_and_truncated_files_modified() {
 }
 
 #[test]
-#[ignore = "defect: `reference verify` of a folder without profile files prints nothing and exits 0 (`show` exits 2)"]
 fn verify_folder_without_profiles() {
     let dir = tempfile::tempdir().unwrap();
     let folder = dir.path().join("d38_3.dat");
@@ -642,13 +640,11 @@ fn matrix_non_numeric_nan_and_inf_values() {
 }
 
 #[test]
-#[ignore = "defect: a bad [fixed] value is placed at the table header (:1:1), not at its line"]
 fn matrix_non_numeric_value_names_its_line() {
     assert_matrix_rejected(&MATRIX.replace("res = 4", "res = \"four\""), Some(":2:"));
 }
 
 #[test]
-#[ignore = "defect: `c0 = nan` or `inf` in [fixed] reads as `invalid type: null, expected f64` at :1:1"]
 fn matrix_nan_value_is_named() {
     assert_matrix_rejected(&MATRIX.replace("c0 = 12.1", "c0 = nan"), Some(":3:"));
     assert_matrix_rejected(&MATRIX.replace("c0 = 12.1", "c0 = inf"), Some("c0"));
@@ -664,7 +660,6 @@ fn matrix_duplicated_case_id() {
 }
 
 #[test]
-#[ignore = "defect: the duplicated-case-id message names the matrix `m`, not its file"]
 fn matrix_duplicated_case_id_names_the_file() {
     assert_matrix_rejected(&MATRIX.replace("\"tait\"", "\"morris\""), None);
 }

@@ -268,11 +268,12 @@ struct Checked {
     verdict: Verdict,
 }
 
-/// Checks every file; a file that cannot be read is reported on stderr and
-/// makes the exit code 2, after the others have been checked.
+/// Checks every file; a file that cannot be read makes the exit code 2,
+/// after the others have been checked. One unreadable file is the error
+/// itself (one line); several are listed on stderr before a count.
 fn verify(paths: &[PathBuf], json: bool) -> anyhow::Result<()> {
     let mut checked = Vec::new();
-    let mut unreadable = 0;
+    let mut unreadable: Vec<String> = Vec::new();
     for file in expand_folders(paths).map_err(bad_input)? {
         match wetbed_reference::verify_file(&file) {
             Ok(verdict) => {
@@ -285,19 +286,24 @@ fn verify(paths: &[PathBuf], json: bool) -> anyhow::Result<()> {
                     verdict,
                 });
             }
-            Err(err) => {
-                eprintln!("error: {err}");
-                unreadable += 1;
-            }
+            Err(err) => unreadable.push(err.to_string()),
         }
     }
     if json {
         emit_json(&checked)?;
     }
-    match unreadable {
-        0 => Ok(()),
-        n => {
-            let total = n + checked.len();
+    let total = unreadable.len() + checked.len();
+    match unreadable.as_slice() {
+        [] => Ok(()),
+        [only] if total == 1 => Err(bad_input(only)),
+        [only] => Err(bad_input(format!(
+            "{only} (1 of {total} files could not be read)"
+        ))),
+        several => {
+            for err in several {
+                eprintln!("error: {err}");
+            }
+            let n = several.len();
             Err(bad_input(format!("{n} of {total} files could not be read")))
         }
     }
@@ -308,7 +314,14 @@ fn expand_folders(paths: &[PathBuf]) -> Result<Vec<PathBuf>, String> {
     let mut files = Vec::new();
     for path in paths {
         if path.is_dir() {
-            files.extend(files_in(path).map_err(|e| format!("{}: {e}", path.display()))?);
+            let found = files_in(path).map_err(|e| format!("{}: {e}", path.display()))?;
+            if found.is_empty() {
+                return Err(format!(
+                    "{}: the folder holds no profile files",
+                    path.display()
+                ));
+            }
+            files.extend(found);
         } else {
             files.push(path.clone());
         }

@@ -383,10 +383,14 @@ struct MatrixFile {
     description: String,
     reference: Option<String>,
     shift: Option<f64>,
-    fixed: Option<toml::Spanned<toml::Table>>,
+    fixed: Option<toml::Spanned<FixedTable>>,
     #[serde(default, rename = "axis")]
     axes: Vec<AxisFile>,
 }
+
+/// The `[fixed]` table with the place of each value, so that a bad value
+/// is reported at its own line.
+type FixedTable = std::collections::BTreeMap<String, toml::Spanned<toml::Value>>;
 
 /// One `[[axis]]` of a matrix file.
 #[derive(Deserialize)]
@@ -417,19 +421,61 @@ pub fn from_toml_str(text: &str, path: &Path, check: CaseCheck) -> Result<Matrix
         let (line, col) = line_col(text, span.start);
         MatrixError(format!("{}:{line}:{col}: {msg}", path.display()))
     };
-    let file: MatrixFile = toml::from_str(text).map_err(|e| match e.span() {
+    let mut file: MatrixFile = toml::from_str(text).map_err(|e| match e.span() {
         Some(span) => at(span, e.message().to_string()),
         None => MatrixError(format!("{}: {}", path.display(), e.message())),
     })?;
-    let (fixed_span, fixed_table) = match file.fixed {
+    let (fixed_span, fixed_values) = match file.fixed.take() {
         Some(fixed) => (fixed.span(), fixed.into_inner()),
-        None => (0..0, toml::Table::new()),
+        None => (0..0, FixedTable::new()),
     };
+    check_fixed_values(&fixed_values, check, &at)?;
+    let fixed_table: toml::Table = fixed_values
+        .into_iter()
+        .map(|(key, value)| (key, value.into_inner()))
+        .collect();
     let fixed = to_params(&toml::Value::Table(fixed_table));
     check(&fixed).map_err(|e| at(fixed_span, format!("[fixed]: {e}")))?;
+    let matrix = from_parts(file, fixed, path, check, &at)?;
+    // Generating the cases finds two cases with one id before any run.
+    matrix
+        .cases(check)
+        .map_err(|e| MatrixError(format!("{}: {e}", path.display())))?;
+    Ok(matrix)
+}
+
+/// Checks each `[fixed]` value on its own, in file order, so that an error
+/// names the value's line: NaN and infinities first (TOML reads them, JSON
+/// cannot hold them), then the case check of that one key.
+fn check_fixed_values(
+    values: &FixedTable,
+    check: CaseCheck,
+    at: &dyn Fn(std::ops::Range<usize>, String) -> MatrixError,
+) -> Result<(), MatrixError> {
+    let mut in_file_order: Vec<(&String, &toml::Spanned<toml::Value>)> = values.iter().collect();
+    in_file_order.sort_by_key(|(_, value)| value.span().start);
+    for (key, value) in in_file_order {
+        if let Some(x) = value.get_ref().as_float().filter(|x| !x.is_finite()) {
+            let msg = format!("[fixed]: {key} must be finite, not {x}");
+            return Err(at(value.span(), msg));
+        }
+        let alone = Params::from_iter([(key.clone(), to_json(value.get_ref()))]);
+        check(&alone).map_err(|e| at(value.span(), format!("[fixed]: {key}: {e}")))?;
+    }
+    Ok(())
+}
+
+/// The matrix from its parsed file and checked fixed parameters.
+fn from_parts(
+    file: MatrixFile,
+    fixed: Params,
+    path: &Path,
+    check: CaseCheck,
+    at: &dyn Fn(std::ops::Range<usize>, String) -> MatrixError,
+) -> Result<Matrix, MatrixError> {
     let mut axes = Vec::with_capacity(file.axes.len());
     for axis in file.axes {
-        axes.push(axis_from_file(axis, &fixed, check, &at)?);
+        axes.push(axis_from_file(axis, &fixed, check, at)?);
     }
     let name = file.name.unwrap_or_else(|| {
         path.file_stem()
@@ -702,13 +748,27 @@ values = ["static", "dynamic"]
         assert!(err.0.contains("1 labels for 2 values"), "{err}");
     }
 
+    /// TINY's `[fixed]` is on line 7 (its leading newline makes line 1
+    /// empty), `t_end` on line 9, so `bogus` on 10;
+    /// its value starts at column 9 (`bogus = ` is 8 characters).
     #[test]
-    fn a_bad_fixed_parameter_is_reported_at_the_fixed_table() {
+    fn a_bad_fixed_parameter_is_reported_at_its_line() {
         let text = TINY.replace("t_end = 0.2", "t_end = 0.2\nbogus = 3");
         let err = from_toml_str(&text, Path::new("m.toml"), no_bogus).unwrap_err();
-        assert!(
-            err.0.starts_with("m.toml:7:") && err.0.contains("[fixed]"),
-            "{err}"
-        );
+        assert_eq!(err.0, "m.toml:10:9: [fixed]: bogus: unknown field `bogus`");
+    }
+
+    /// `depth` is on TINY's line 8; `nan` starts at column 9.
+    #[test]
+    fn a_non_finite_fixed_value_is_named() {
+        for value in ["nan", "inf", "-inf"] {
+            let text = TINY.replace("depth = 0.038", &format!("depth = {value}"));
+            let err = from_toml_str(&text, Path::new("m.toml"), any_case).unwrap_err();
+            assert!(
+                err.0
+                    .starts_with("m.toml:8:9: [fixed]: depth must be finite"),
+                "{err}"
+            );
+        }
     }
 }
