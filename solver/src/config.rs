@@ -276,9 +276,15 @@ fn describe_toml_error(text: &str, err: &toml::de::Error) -> String {
     }
 }
 
-/// 1-based line and column of a byte offset.
+/// 1-based line and column (in characters) of a byte offset. An offset
+/// inside a multi-byte character counts as that character, so no offset
+/// can make the slice panic.
 fn line_column(text: &str, offset: usize) -> (usize, usize) {
-    let before = &text[..offset.min(text.len())];
+    let mut end = offset.min(text.len());
+    while !text.is_char_boundary(end) {
+        end -= 1;
+    }
+    let before = &text[..end];
     let line = before.matches('\n').count() + 1;
     let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
     (line, column)
@@ -287,6 +293,21 @@ fn line_column(text: &str, offset: usize) -> (usize, usize) {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// `é` and `°` are two bytes each, so in `# température 20 °C` the
+    /// `°` starts at byte 18 but is character 18 (counted by hand: `# temp`
+    /// 6, `é` 1, `rature 20 ` 10); byte 19 is inside it.
+    #[test]
+    fn line_column_is_safe_inside_multi_byte_characters() {
+        let text = "# température 20 °C\nx = 1\n";
+        let degree = text.find('°').unwrap();
+        assert_eq!(degree, 18, "`# temp` 6 + `é` 2 + `rature 20 ` 10");
+        // Inside `°` counts as `°`: 17 characters before it on line 1.
+        assert_eq!(line_column(text, degree + 1), (1, 18));
+        let x = text.find('x').unwrap();
+        assert_eq!(line_column(text, x), (2, 1));
+        assert_eq!(line_column(text, text.len() + 5), (3, 1));
+    }
 
     #[test]
     fn toml_error_names_line_and_column() {
@@ -297,6 +318,19 @@ mod tests {
         assert!(err.contains("case.toml"), "{err}");
         assert!(err.contains("line 3, column 1"), "{err}");
         assert!(err.contains("q3"), "{err}");
+    }
+
+    /// Non-ASCII text before and at the error: TOML forbids `é` in a bare
+    /// key, so `réglage = 1` on line 2 fails at its `é`, column 2 (the `à`
+    /// of line 1 must not shift anything).
+    #[test]
+    fn toml_error_after_non_ascii_text_names_line_and_column() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("case.toml");
+        std::fs::write(&path, "depth = 0.038 # hauteur à l'aval\nréglage = 1\n").unwrap();
+        let err = CaseConfig::from_path(&path).unwrap_err().to_string();
+        assert!(err.contains("line 2, column 2"), "{err}");
+        assert!(err.contains("unquoted key"), "{err}");
     }
 
     #[test]
