@@ -10,8 +10,10 @@
 //! one line that names the file (and the line and column where the format
 //! has lines), and leave no output files behind. The inputs are the real
 //! files (the DualSPHysics fixture, a SPHERIC archive profile) or a small
-//! lattice, with one defect each. Tests marked `#[ignore = "defect: ..."]`
-//! fail today and document a defect of a reader; CI skips them.
+//! lattice, with one defect each. A test marked `#[ignore = "defect: ..."]`
+//! would document a defect of a reader that is not fixed yet (CI skips it);
+//! the eleven such defects found with this file are fixed, and their tests
+//! now run as regression tests.
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
@@ -242,14 +244,12 @@ fn csv_nan_and_inf_cells() {
 }
 
 #[test]
-#[ignore = "defect: a NaN/inf position is reported by particle row (`particle 3 (row 4)`), not by the file's line and column"]
 fn csv_nan_cell_names_line_and_column() {
     let text = set_cell(&lattice_csv(), 5, 3, Some(','), "NaN");
     assert_csv_rejected(&text, Some("line 5, column 3"));
 }
 
 #[test]
-#[ignore = "defect: a duplicated particle id is accepted (post succeeds)"]
 fn csv_duplicated_particle_id() {
     let text = set_cell(&lattice_csv(), 6, 1, Some(','), "3");
     assert_csv_rejected(&text, Some("line 6"));
@@ -262,7 +262,6 @@ fn csv_zero_fluid_particles() {
 }
 
 #[test]
-#[ignore = "defect: a directory named like a dump exits 1 (internal), not 2, and repeats `Is a directory` twice"]
 fn csv_directory_instead_of_a_file() {
     let dir = tempfile::tempdir().unwrap();
     let file = dir.path().join("a.csv");
@@ -342,14 +341,12 @@ fn dualsphysics_nan_and_inf_cells() {
 }
 
 #[test]
-#[ignore = "defect: a NaN/inf position is reported by fluid row (`particle 0 (row 1)`), not by the file's line 7"]
 fn dualsphysics_nan_cell_names_line_and_column() {
     let text = set_cell(&dualsphysics_csv(), 7, 1, Some(';'), "NaN");
     assert_dualsphysics_rejected(&text, Some("line 7, column 1"));
 }
 
 #[test]
-#[ignore = "defect: a duplicated Idp is accepted (post succeeds)"]
 fn dualsphysics_duplicated_particle_id() {
     let text = set_cell(&dualsphysics_csv(), 8, 4, Some(';'), "0");
     assert_dualsphysics_rejected(&text, Some("line 8"));
@@ -362,7 +359,6 @@ fn dualsphysics_zero_fluid_particles() {
 }
 
 #[test]
-#[ignore = "defect: a directory named like a dump exits 1 (internal), not 2"]
 fn dualsphysics_directory_instead_of_a_file() {
     let dir = tempfile::tempdir().unwrap();
     let file = dir.path().join("partfluid_0005.csv");

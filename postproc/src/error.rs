@@ -62,11 +62,14 @@ impl PostError {
         }
     }
 
-    /// True when the user's input (a file or an option) is at fault.
+    /// True when the user's input (a file or an option) is at fault: a
+    /// malformed file, a bad option, or a path that is missing or is a
+    /// directory where a file is expected.
     pub fn is_user_input(&self) -> bool {
+        use std::io::ErrorKind::{IsADirectory, NotFound};
         matches!(
             self,
             PostError::Input { .. } | PostError::Invalid(_) | PostError::Reference(_)
-        ) || matches!(self, PostError::Io { source, .. } if source.kind() == std::io::ErrorKind::NotFound)
+        ) || matches!(self, PostError::Io { source, .. } if matches!(source.kind(), NotFound | IsADirectory))
     }
 }

@@ -112,12 +112,37 @@ fn a_non_numeric_cell_is_located() {
     );
 }
 
+/// The NaN is y (column 2) of the first row, the file's line 2.
 #[test]
-fn a_nan_position_is_refused() {
+fn a_nan_position_is_refused_at_its_line_and_column() {
     let dir = tempfile::tempdir().unwrap();
     let path = write(&dir, "a.csv", "x,y,vx,vy,p,rho\n0.1,NaN,1,2,3,1000\n");
     let text = error_of(read_csv_dump(&path, &plain()), &path);
-    assert!(text.contains("non-finite position"), "{text}");
+    assert!(
+        text.contains("line 2, column 2") && text.contains("must be finite"),
+        "{text}"
+    );
+}
+
+/// Id 7 is on line 3 (after a comment and the header) and again on line 5.
+#[test]
+fn a_duplicated_particle_id_is_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = "# ids\nid,x,y\n7,0.1,0.2\n8,0.3,0.4\n7,0.5,0.6\n";
+    let path = write(&dir, "a.csv", text);
+    let map = ColumnMap::parse("x=x,y=y,id=id", plain()).unwrap();
+    let map = ColumnMap {
+        vx: None,
+        vy: None,
+        p: None,
+        rho: None,
+        ..map
+    };
+    let text = error_of(read_csv_dump(&path, &map), &path);
+    assert!(
+        text.contains("line 5, column 1: particle id 7 repeats the id of line 3"),
+        "{text}"
+    );
 }
 
 #[test]

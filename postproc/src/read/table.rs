@@ -6,6 +6,7 @@
 
 use super::ColumnMap;
 use crate::{PostError, Snapshot};
+use std::collections::HashMap;
 use std::path::Path;
 
 /// Reads a CSV dump with the mapping `map`: the first line that is not
@@ -124,6 +125,12 @@ fn locate(path: &Path, header_line: usize, names: &[&str], name: &str) -> Result
     })
 }
 
+/// How many of [`ColumnMap::fields`] come first and are the position (x,
+/// y): these must be finite, the others may hold NaN for "not given".
+const POSITION_FIELDS: usize = 2;
+
+/// Parses the rows after the header into a snapshot; every error names the
+/// file's line (0-based `at` + 1, header and comments counted) and column.
 fn parse_rows<'a>(
     path: &Path,
     map: &ColumnMap,
@@ -153,6 +160,8 @@ fn parse_rows<'a>(
         .transpose()?;
     let mut columns: [Vec<f64>; 6] = Default::default();
     let mut ids = Vec::new();
+    // The 0-based line of each id seen so far: an id must not repeat.
+    let mut line_of_id: HashMap<u32, usize> = HashMap::new();
     let mut kept = 0u32;
     for (at, line) in rows {
         let cells = split_fields(line, sep);
@@ -187,9 +196,23 @@ fn parse_rows<'a>(
         {
             continue;
         }
-        for (slot, column) in slots.iter().zip(columns.iter_mut()) {
+        for (k, (slot, column)) in slots.iter().zip(columns.iter_mut()).enumerate() {
             column.push(match slot {
-                Some(col) => number(*col)?,
+                Some(col) => {
+                    let v = number(*col)?;
+                    if k < POSITION_FIELDS && !v.is_finite() {
+                        return Err(PostError::input(
+                            path,
+                            format!(
+                                "line {}, column {} ({:?}): a position must be finite, found {v}",
+                                at + 1,
+                                col + 1,
+                                names[*col]
+                            ),
+                        ));
+                    }
+                    v
+                }
                 None => f64::NAN,
             });
         }
@@ -206,7 +229,19 @@ fn parse_rows<'a>(
                         ),
                     ));
                 }
-                v as u32
+                let id = v as u32;
+                if let Some(first) = line_of_id.insert(id, at) {
+                    return Err(PostError::input(
+                        path,
+                        format!(
+                            "line {}, column {}: particle id {id} repeats the id of line {}",
+                            at + 1,
+                            col + 1,
+                            first + 1
+                        ),
+                    ));
+                }
+                id
             }
             None => kept,
         });
