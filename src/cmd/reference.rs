@@ -18,6 +18,11 @@ use crate::exit::bad_input;
 
 /// Arguments of `wetbed reference`.
 #[derive(Args)]
+#[command(after_help = "Examples:
+  wetbed reference list
+  wetbed reference show spheric-d38 --json
+  wetbed reference verify ~/SPHERIC_TestCase5/d18_*.dat
+  wetbed reference stoker --hl 0.15 --hr 0.038 --t 0.3 --json")]
 pub struct ReferenceArgs {
     #[command(subcommand)]
     command: ReferenceCommand,
