@@ -4,7 +4,10 @@
 use crate::output;
 use crate::read::{RunSource, SourceOptions};
 use crate::stages::{SnapshotPost, SurfaceParams, process_snapshot};
-use crate::{GridSpec, PostError, Snapshot, eta, free_surface_profile, overlap_error, streamlines};
+use crate::{
+    GridSpec, OverlapError, PostError, Snapshot, eta, free_surface_profile, overlap_error,
+    streamlines,
+};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
@@ -356,6 +359,41 @@ fn times_span(reference: &ReferenceSet, shifts: &[f64]) -> (f64, f64) {
     (lo, hi)
 }
 
+/// The run's state at `profile.time - shift`, post-processed (fields only
+/// when `with_fields`), and its overlap error against the profile: the one
+/// comparison that both the shift scan and the per-time output make.
+struct Compared {
+    t_sim: f64,
+    interpolated: bool,
+    post: SnapshotPost,
+    error: OverlapError,
+}
+
+fn compare_with_profile(
+    source: &RunSource,
+    profile: &Profile,
+    shift: f64,
+    params: SurfaceParams,
+    spec: &GridSpec,
+    with_fields: bool,
+) -> Result<Compared, PostError> {
+    let t_sim = profile.time - shift;
+    let (snap, interpolated) = state_at(source, t_sim)?;
+    let post = process_snapshot(&snap, &source.walls_at(t_sim), params, spec, with_fields)?;
+    let error = overlap_error(
+        spec,
+        &post.grid.fluid,
+        &profile.polygon(),
+        profile.x_window(),
+    )?;
+    Ok(Compared {
+        t_sim,
+        interpolated,
+        post,
+        error,
+    })
+}
+
 /// Mean error at every candidate shift (fluid masks only).
 fn scan_shifts(
     source: &RunSource,
@@ -372,17 +410,9 @@ fn scan_shifts(
     let errors = pairs
         .par_iter()
         .map(|&(shift, profile)| {
-            let t = profile.time - shift;
-            let (snap, _) = state_at(source, t)?;
-            let post = process_snapshot(&snap, &source.walls_at(t), params, spec, false)?;
-            let e = overlap_error(
-                spec,
-                &post.grid.fluid,
-                &profile.polygon(),
-                profile.x_window(),
-            )?;
+            let compared = compare_with_profile(source, profile, shift, params, spec, false)?;
             tick();
-            Ok(e.error)
+            Ok(compared.error.error)
         })
         .collect::<Result<Vec<f64>, PostError>>()?;
     let per_shift = reference.profiles.len();
@@ -409,15 +439,12 @@ fn post_one_time(
     k: usize,
     out_dir: &Path,
 ) -> Result<TimeMetrics, PostError> {
-    let t_sim = profile.time - shift;
-    let (snap, interpolated) = state_at(source, t_sim)?;
-    let post: SnapshotPost = process_snapshot(&snap, &source.walls_at(t_sim), params, spec, true)?;
-    let e = overlap_error(
-        spec,
-        &post.grid.fluid,
-        &profile.polygon(),
-        profile.x_window(),
-    )?;
+    let Compared {
+        t_sim,
+        interpolated,
+        post,
+        error: e,
+    } = compare_with_profile(source, profile, shift, params, spec, true)?;
     let eta = eta(&post.grid);
     let (ex, ey): (Vec<f64>, Vec<f64>) = eta
         .iter()
