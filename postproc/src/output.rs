@@ -6,20 +6,22 @@ use polars::prelude::*;
 use std::io::Write;
 use std::path::Path;
 
-/// Writes `path` through `fill` into a temporary sibling, then renames it.
+/// Writes `path` through `fill` into a uniquely named temporary sibling
+/// (tempfile, removed on error), then renames it over `path`.
 pub fn write_atomic(
     path: &Path,
     fill: impl FnOnce(&mut std::fs::File) -> Result<(), PostError>,
 ) -> Result<(), PostError> {
-    let name = path.file_name().and_then(|n| n.to_str()).unwrap_or("out");
-    let tmp = path.with_file_name(format!(".{name}.tmp{}", std::process::id()));
-    let mut file = std::fs::File::create(&tmp).map_err(|e| PostError::io(&tmp, e))?;
-    let result = fill(&mut file).and_then(|_| file.sync_all().map_err(|e| PostError::io(&tmp, e)));
-    if let Err(e) = result {
-        let _ = std::fs::remove_file(&tmp);
-        return Err(e);
-    }
-    std::fs::rename(&tmp, path).map_err(|e| PostError::io(path, e))
+    let dir = path.parent().filter(|d| !d.as_os_str().is_empty());
+    let mut tmp = tempfile::NamedTempFile::new_in(dir.unwrap_or(Path::new(".")))
+        .map_err(|e| PostError::io(path, e))?;
+    fill(tmp.as_file_mut())?;
+    tmp.as_file()
+        .sync_all()
+        .map_err(|e| PostError::io(path, e))?;
+    tmp.persist(path)
+        .map_err(|e| PostError::io(path, e.error))?;
+    Ok(())
 }
 
 fn write_text(path: &Path, text: &str) -> Result<(), PostError> {

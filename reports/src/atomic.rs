@@ -1,19 +1,27 @@
 //! Atomic file writes: a temporary file in the same directory, then a rename,
 //! so a killed process never leaves a half-written table, figure or page.
 
-use std::fs::{self, File};
+use std::fs::File;
 use std::io::{BufWriter, Write};
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use crate::ReportError;
 
-/// The temporary name beside `path` (same directory, so the rename is atomic).
-fn temporary_path(path: &Path) -> PathBuf {
-    let name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_default();
-    path.with_file_name(format!(".{name}.tmp-{}", std::process::id()))
+/// A uniquely named temporary file beside `path` (same directory, so the
+/// rename is atomic), ending in `suffix`; removed when dropped unpersisted.
+pub(crate) fn temporary_beside(
+    path: &Path,
+    suffix: &str,
+) -> Result<tempfile::NamedTempFile, ReportError> {
+    let dir = path
+        .parent()
+        .filter(|d| !d.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
+    tempfile::Builder::new()
+        .prefix(".wetbed-")
+        .suffix(suffix)
+        .tempfile_in(dir)
+        .map_err(|e| ReportError::io(path, e))
 }
 
 /// Writes `path` atomically: `fill` writes into a buffered temporary file,
@@ -23,22 +31,17 @@ pub(crate) fn write_atomically<F>(path: &Path, fill: F) -> Result<(), ReportErro
 where
     F: FnOnce(&mut BufWriter<File>) -> Result<(), ReportError>,
 {
-    let tmp = temporary_path(path);
-    let result = (|| {
-        let file = File::create(&tmp).map_err(|e| ReportError::io(&tmp, e))?;
-        let mut writer = BufWriter::new(file);
-        fill(&mut writer)?;
-        writer.flush().map_err(|e| ReportError::io(&tmp, e))?;
-        let file = writer
-            .into_inner()
-            .map_err(|e| ReportError::io(&tmp, e.into_error()))?;
-        file.sync_all().map_err(|e| ReportError::io(&tmp, e))?;
-        fs::rename(&tmp, path).map_err(|e| ReportError::io(path, e))
-    })();
-    if result.is_err() {
-        let _ = fs::remove_file(&tmp);
-    }
-    result
+    let (file, tmp_path) = temporary_beside(path, ".tmp")?.into_parts();
+    let mut writer = BufWriter::new(file);
+    fill(&mut writer)?;
+    writer.flush().map_err(|e| ReportError::io(path, e))?;
+    let file = writer
+        .into_inner()
+        .map_err(|e| ReportError::io(path, e.into_error()))?;
+    file.sync_all().map_err(|e| ReportError::io(path, e))?;
+    tmp_path
+        .persist(path)
+        .map_err(|e| ReportError::io(path, e.error))
 }
 
 /// Writes `bytes` to `path` atomically.
@@ -51,6 +54,7 @@ pub(crate) fn write_bytes_atomically(path: &Path, bytes: &[u8]) -> Result<(), Re
 #[cfg(test)]
 mod tests {
     use super::*;
+    use std::fs;
 
     #[test]
     fn failed_fill_leaves_the_old_file_and_no_temporary() {

@@ -190,25 +190,19 @@ fn finished_run_case(case_dir: &Path) -> Option<Value> {
     (run.get("status")? == "finished").then(|| run.get_mut("case").map(Value::take))?
 }
 
-/// Writes a file atomically: a temporary file in the same directory, synced,
-/// then renamed over the target.
+/// Writes a file atomically: a uniquely named temporary file in the same
+/// directory (tempfile), synced, then renamed over the target.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> io::Result<()> {
     let dir = path
         .parent()
         .filter(|p| !p.as_os_str().is_empty())
         .unwrap_or(Path::new("."));
     fs::create_dir_all(dir)?;
-    let tmp = dir.join(unique_name(".tmp-"));
-    let result = (|| {
-        let mut file = fs::File::create(&tmp)?;
-        file.write_all(bytes)?;
-        file.sync_all()?;
-        fs::rename(&tmp, path)
-    })();
-    if result.is_err() {
-        let _ = fs::remove_file(&tmp);
-    }
-    result
+    let mut tmp = tempfile::NamedTempFile::new_in(dir)?;
+    tmp.write_all(bytes)?;
+    tmp.as_file().sync_all()?;
+    tmp.persist(path).map_err(|e| e.error)?;
+    Ok(())
 }
 
 /// A name no other thread or process of this machine is using right now.

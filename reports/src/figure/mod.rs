@@ -121,16 +121,15 @@ pub fn render(figure: &Figure, dir: &Path) -> Result<FigureFiles, ReportError> {
     let png_path = dir.join(&png);
     // The encoder picks the format from the extension, so the temporary name
     // ends in `.png` too; the rename makes the write atomic.
-    let png_tmp = dir.join(format!(".{}.tmp-{}.png", figure.stem, std::process::id()));
+    let png_tmp = crate::atomic::temporary_beside(&png_path, ".png")?;
     let drawn = {
-        let root = BitMapBackend::new(&png_tmp, size).into_drawing_area();
+        let root = BitMapBackend::new(png_tmp.path(), size).into_drawing_area();
         figure.draw(&root)
     };
-    if let Err(message) = drawn {
-        let _ = std::fs::remove_file(&png_tmp);
-        return Err(draw_error(message));
-    }
-    std::fs::rename(&png_tmp, &png_path).map_err(|e| ReportError::io(&png_path, e))?;
+    drawn.map_err(draw_error)?;
+    png_tmp
+        .persist(&png_path)
+        .map_err(|e| ReportError::io(&png_path, e.error))?;
 
     let mut text = String::new();
     {

@@ -10,29 +10,24 @@ use std::path::Path;
 
 use crate::error::SolverError;
 
-/// Writes `path` atomically: `write` fills a temporary file in the same
-/// directory, which is then renamed over `path`, so readers (and a killed
-/// run) only ever see whole files.
+/// Writes `path` atomically: `write` fills a uniquely named temporary file
+/// in the same directory (tempfile), which is then renamed over `path`, so
+/// readers (and a killed run) only ever see whole files.
 pub fn write_atomically(
     path: &Path,
     write: impl FnOnce(&mut BufWriter<File>) -> Result<(), String>,
 ) -> Result<(), SolverError> {
-    let name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_default();
-    let tmp = path.with_file_name(format!(".{name}.tmp"));
+    let dir = path.parent().filter(|d| !d.as_os_str().is_empty());
     let result = (|| {
-        let file = File::create(&tmp).map_err(|e| e.to_string())?;
+        let tmp = tempfile::NamedTempFile::new_in(dir.unwrap_or(Path::new(".")))
+            .map_err(|e| e.to_string())?;
+        let (file, tmp_path) = tmp.into_parts();
         let mut out = BufWriter::new(file);
         write(&mut out)?;
         out.flush().map_err(|e| e.to_string())?;
-        std::fs::rename(&tmp, path).map_err(|e| e.to_string())
+        tmp_path.persist(path).map_err(|e| e.to_string())
     })();
-    result.map_err(|e| {
-        let _ = std::fs::remove_file(&tmp);
-        SolverError::output(path, e)
-    })
+    result.map_err(|e| SolverError::output(path, e))
 }
 
 /// The particle fields of a dump, in id order (one row per particle).
