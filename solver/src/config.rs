@@ -123,6 +123,9 @@ pub struct CaseConfig {
     pub e0: f64,
     /// Blow-up bound on |rho/rho0 - 1|.
     pub density_bound: f64,
+    /// Simulated time between checkpoints (`RUN_DIR/checkpoint`, for
+    /// `wetbed run --resume`), s; 0 writes none. Results do not depend on it.
+    pub checkpoint_every: f64,
 }
 
 impl Default for CaseConfig {
@@ -148,6 +151,7 @@ impl Default for CaseConfig {
             h_factor: SmoothingFactor::InverseDim,
             e0: crate::eos::gruneisen::TABLE1_E0,
             density_bound: 0.3,
+            checkpoint_every: 0.0,
         }
     }
 }
@@ -261,6 +265,12 @@ impl CaseConfig {
             return Err(format!("`e0` must be finite, got {}", self.e0));
         }
         positive("density_bound", self.density_bound)?;
+        if !(self.checkpoint_every >= 0.0 && self.checkpoint_every.is_finite()) {
+            return Err(format!(
+                "`checkpoint_every` must be >= 0 s (0 = off), got {}",
+                self.checkpoint_every
+            ));
+        }
         Ok(())
     }
 }

@@ -58,23 +58,141 @@ pub struct RunSummary {
 /// Interval between progress updates, s of wall time.
 const PROGRESS_INTERVAL_S: f64 = 0.1;
 
+pub use crate::simulation::checkpoint::{CHECKPOINT_FILE, Checkpoint};
+
 /// Runs the dam-break case of `case` and writes `out_dir/run.json` and
 /// `out_dir/dumps/<index:05>.parquet` (and `.vtp` when `case.vtk`). The run
 /// starts from scratch (no resume). run.json is rewritten atomically after
 /// every dump; on a blow-up it is left with status `failed` and the
 /// failure, the dumps written so far are kept, and the error is returned.
+/// With `case.checkpoint_every > 0`, `out_dir/checkpoint` is replaced every
+/// that many simulated seconds (see [`resume_run`]); it is removed when the
+/// run finishes.
 pub fn run_case(
     case: &CaseConfig,
     out_dir: &Path,
     progress: &mut dyn ProgressSink,
 ) -> Result<RunSummary, SolverError> {
     case.validate().map_err(SolverError::Unsupported)?;
-    let mut sim = Simulation::new(case, &Geometry::dam_break(case.depth))?;
+    let sim = Simulation::new(case, &Geometry::dam_break(case.depth))?;
+    drive(case, sim, 0, 0.0, out_dir, progress)
+}
+
+/// Continues the run in `out_dir` from its checkpoint (`out_dir/checkpoint`,
+/// written by a run with `checkpoint_every > 0`). The dumps and run.json's
+/// dump list come out bit for bit those of an uninterrupted run; dumps the
+/// killed run wrote after the checkpoint are written again, identically.
+/// A missing, corrupted or foreign checkpoint is a [`SolverError::Case`]
+/// naming the file.
+pub fn resume_run(
+    out_dir: &Path,
+    progress: &mut dyn ProgressSink,
+) -> Result<RunSummary, SolverError> {
+    let path = out_dir.join(CHECKPOINT_FILE);
+    let checkpoint = Checkpoint::read(&path)?;
+    let case = &checkpoint.case;
+    let sim = checkpoint.restore(&Geometry::dam_break(case.depth), &path)?;
+    if checkpoint.dumps_written > dump_times(case).len() {
+        return Err(SolverError::Case {
+            path: path.display().to_string(),
+            message: format!(
+                "it counts {} dumps written, the case has only {}",
+                checkpoint.dumps_written,
+                dump_times(case).len()
+            ),
+        });
+    }
+    drive(
+        case,
+        sim,
+        checkpoint.dumps_written,
+        checkpoint.wall_time_s,
+        out_dir,
+        progress,
+    )
+}
+
+/// The run loop from the state `sim`, which has written the first
+/// `dumps_written` dumps of the case in `wall_before` seconds.
+fn drive(
+    case: &CaseConfig,
+    mut sim: Simulation,
+    dumps_written: usize,
+    wall_before: f64,
+    out_dir: &Path,
+    progress: &mut dyn ProgressSink,
+) -> Result<RunSummary, SolverError> {
     let dump_dir = out_dir.join("dumps");
     std::fs::create_dir_all(&dump_dir).map_err(|e| SolverError::output(&dump_dir, e))?;
+    let times = dump_times(case);
+    let mut manifest = new_manifest(case, &sim);
+    manifest.dumps = (0..dumps_written)
+        .map(|index| dump_entry(index, times[index]))
+        .collect();
+    manifest.steps = sim.steps();
+    manifest.wall_time_s = wall_before;
+    let start = Instant::now();
+    let wall = || wall_before + start.elapsed().as_secs_f64();
+    let mut checkpoints = Checkpoints::new(case, sim.time(), out_dir);
+    let mut last_report = start;
+    let report = |sim: &Simulation, progress: &mut dyn ProgressSink| {
+        let wall = wall();
+        progress.update(&Progress {
+            time: sim.time(),
+            t_end: case.t_end,
+            steps: sim.steps(),
+            steps_per_s: if wall > 0.0 {
+                sim.steps() as f64 / wall
+            } else {
+                0.0
+            },
+            wall_time_s: wall,
+        });
+    };
 
+    for (index, &target) in times.iter().enumerate().skip(dumps_written) {
+        let stepped = step_to(&mut sim, target, &mut last_report, &mut |s, due| {
+            if due {
+                report(s, progress);
+            }
+            checkpoints.after_step(s, index, wall())
+        });
+        if let Err(err) = stepped {
+            manifest.status = RunStatus::Failed;
+            manifest.failure = Some(err.to_string());
+            manifest.steps = sim.steps();
+            manifest.wall_time_s = wall();
+            manifest.write(out_dir)?;
+            return Err(err);
+        }
+        let entry = dump_entry(index, sim.time());
+        let snapshot = Snapshot::of(&sim);
+        write_parquet(&out_dir.join(&entry.file), &snapshot)?;
+        if case.vtk {
+            write_vtp(&out_dir.join(format!("dumps/{index:05}.vtp")), &snapshot)?;
+        }
+        manifest.dumps.push(entry);
+        manifest.steps = sim.steps();
+        manifest.wall_time_s = wall();
+        manifest.write(out_dir)?;
+        report(&sim, progress);
+    }
+    manifest.status = RunStatus::Finished;
+    manifest.wall_time_s = wall();
+    manifest.write(out_dir)?;
+    checkpoints.remove()?;
+    Ok(RunSummary {
+        particles: manifest.particles,
+        steps: manifest.steps,
+        wall_time_s: manifest.wall_time_s,
+        dumps: manifest.dumps,
+    })
+}
+
+/// run.json of a case at its start: no dumps yet, status running.
+fn new_manifest(case: &CaseConfig, sim: &Simulation) -> RunManifest {
     let p = sim.particles();
-    let mut manifest = RunManifest {
+    RunManifest {
         format_version: FORMAT_VERSION,
         wetbed_version: env!("CARGO_PKG_VERSION").to_string(),
         case: case.clone(),
@@ -92,76 +210,91 @@ pub fn run_case(
         failure: None,
         steps: 0,
         wall_time_s: 0.0,
-    };
-    let start = Instant::now();
-    let mut last_report = start;
-    let report = |sim: &Simulation, progress: &mut dyn ProgressSink| {
-        let wall = start.elapsed().as_secs_f64();
-        progress.update(&Progress {
-            time: sim.time(),
-            t_end: case.t_end,
-            steps: sim.steps(),
-            steps_per_s: if wall > 0.0 {
-                sim.steps() as f64 / wall
-            } else {
-                0.0
-            },
-            wall_time_s: wall,
-        });
-    };
-
-    for (index, &target) in dump_times(case).iter().enumerate() {
-        let stepped = step_to(&mut sim, target, &mut last_report, &mut |s| {
-            report(s, progress)
-        });
-        if let Err(err) = stepped {
-            manifest.status = RunStatus::Failed;
-            manifest.failure = Some(err.to_string());
-            manifest.steps = sim.steps();
-            manifest.wall_time_s = start.elapsed().as_secs_f64();
-            manifest.write(out_dir)?;
-            return Err(err);
-        }
-        let file = format!("dumps/{index:05}.parquet");
-        let snapshot = Snapshot::of(&sim);
-        write_parquet(&out_dir.join(&file), &snapshot)?;
-        if case.vtk {
-            write_vtp(&out_dir.join(format!("dumps/{index:05}.vtp")), &snapshot)?;
-        }
-        manifest.dumps.push(DumpEntry {
-            index,
-            time: sim.time(),
-            file,
-        });
-        manifest.steps = sim.steps();
-        manifest.wall_time_s = start.elapsed().as_secs_f64();
-        manifest.write(out_dir)?;
-        report(&sim, progress);
     }
-    manifest.status = RunStatus::Finished;
-    manifest.wall_time_s = start.elapsed().as_secs_f64();
-    manifest.write(out_dir)?;
-    Ok(RunSummary {
-        particles: manifest.particles,
-        steps: manifest.steps,
-        wall_time_s: manifest.wall_time_s,
-        dumps: manifest.dumps,
-    })
 }
 
-/// Steps to `target`, calling `report` at most every [`PROGRESS_INTERVAL_S`].
+/// The run.json entry of dump `index` at `time`.
+fn dump_entry(index: usize, time: f64) -> DumpEntry {
+    DumpEntry {
+        index,
+        time,
+        file: format!("dumps/{index:05}.parquet"),
+    }
+}
+
+/// When the next checkpoint is due, and where it goes.
+struct Checkpoints<'a> {
+    case: &'a CaseConfig,
+    path: std::path::PathBuf,
+    /// Simulated time of the next checkpoint, s (infinite when off).
+    next: f64,
+}
+
+impl<'a> Checkpoints<'a> {
+    /// The schedule of a run at simulated time `time`: every
+    /// `case.checkpoint_every` seconds, on the multiples of it (so a resumed
+    /// run checkpoints at the same times as an uninterrupted one).
+    fn new(case: &'a CaseConfig, time: f64, out_dir: &Path) -> Self {
+        let mut schedule = Checkpoints {
+            case,
+            path: out_dir.join(CHECKPOINT_FILE),
+            next: f64::INFINITY,
+        };
+        schedule.plan_after(time);
+        schedule
+    }
+
+    /// The first multiple of the interval after `time`.
+    fn plan_after(&mut self, time: f64) {
+        let every = self.case.checkpoint_every;
+        if every > 0.0 {
+            self.next = ((time / every).floor() + 1.0) * every;
+        }
+    }
+
+    /// Writes a checkpoint when one is due after a step; `pending_dump` is
+    /// the number of the dump the run is stepping towards.
+    fn after_step(
+        &mut self,
+        sim: &Simulation,
+        pending_dump: usize,
+        wall_time_s: f64,
+    ) -> Result<(), SolverError> {
+        if sim.time() < self.next {
+            return Ok(());
+        }
+        sim.checkpoint(self.case, pending_dump, wall_time_s)
+            .write(&self.path)?;
+        self.plan_after(sim.time());
+        Ok(())
+    }
+
+    /// Removes the checkpoint of a finished run (nothing is left to resume).
+    fn remove(&self) -> Result<(), SolverError> {
+        match std::fs::remove_file(&self.path) {
+            Err(e) if e.kind() != std::io::ErrorKind::NotFound => {
+                Err(SolverError::output(&self.path, e))
+            }
+            _ => Ok(()),
+        }
+    }
+}
+
+/// Steps to `target`, calling `report` at most every [`PROGRESS_INTERVAL_S`]
+/// and `after_step` after every step.
 fn step_to(
     sim: &mut Simulation,
     target: f64,
     last_report: &mut Instant,
-    report: &mut dyn FnMut(&Simulation),
+    after_step: &mut dyn FnMut(&Simulation, bool) -> Result<(), SolverError>,
 ) -> Result<(), SolverError> {
     while sim.time() < target {
         let landed = sim.step(target)?;
-        if last_report.elapsed().as_secs_f64() >= PROGRESS_INTERVAL_S {
+        let due = last_report.elapsed().as_secs_f64() >= PROGRESS_INTERVAL_S;
+        if due {
             *last_report = Instant::now();
-            report(sim);
         }
+        after_step(sim, due)?;
         if landed {
             break;
         }
