@@ -75,84 +75,167 @@ pub enum SmoothingFactor {
     Printed,
 }
 
-/// Every parameter of one simulation. See the crate-level table in
-/// ARCHITECTURE.md (contract 1) for the meaning of each field.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(default, deny_unknown_fields)]
-pub struct CaseConfig {
+/// Smoothing kernel (SPEC section 2; Wendland C2 beyond the paper).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum KernelKind {
+    /// Cubic B-spline, Eq. (4)-(5) (the paper's).
+    CubicSpline,
+    /// Wendland C2 (Wendland 1995), alpha_D = 7/(4 pi h^2), support 2h.
+    WendlandC2,
+}
+
+/// Density diffusion in the continuity equation (delta-SPH), beyond the paper.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum DiffusionKind {
+    /// Eq. (1) alone, as in the paper.
+    None,
+    /// Molteni and Colagrossi (2009).
+    Molteni,
+    /// Fourtakas et al. (2019): Molteni's term less its hydrostatic part.
+    Fourtakas,
+}
+
+/// A named set of case values; the keys given beside it override it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Preset {
+    /// Current weakly compressible practice: Tait EOS, c0 = 20 sqrt(g H),
+    /// DBC walls, Fourtakas delta-SPH 0.1, leap-frog, CFL 0.2.
+    Modern,
+}
+
+impl Preset {
+    /// Sets the fields this preset fixes (and `preset` itself) on `case`;
+    /// the others are left as they are.
+    pub fn apply(self, case: &mut CaseConfig) {
+        match self {
+            Preset::Modern => {
+                case.eos = EosKind::Tait;
+                case.c0 = 20.0 * (crate::constants::GRAVITY * crate::constants::TANK_DEPTH).sqrt();
+                case.walls = WallKind::Dbc;
+                case.density_diffusion = DiffusionKind::Fourtakas;
+                case.delta = 0.1;
+                case.integrator = IntegratorKind::Leapfrog;
+                case.cfl = 0.2;
+            }
+        }
+        case.preset = Some(self);
+    }
+}
+
+/// Declares [`CaseConfig`] (every field with its default) and its mirror
+/// `GivenKeys` (every field optional), from ONE list of fields: a case
+/// file is read as the keys it gives, laid over the defaults of its
+/// `preset` (or the plain defaults), so that keys beside a preset override
+/// it and a run.json, which lists every key, reads back as itself.
+macro_rules! case_fields {
+    ($( $(#[doc = $doc:literal])* $field:ident : $ty:ty = $default:expr; )*) => {
+        /// Every parameter of one simulation. See the crate-level table in
+        /// ARCHITECTURE.md (contract 1) for the meaning of each field.
+        #[derive(Debug, Clone, PartialEq, Serialize)]
+        pub struct CaseConfig {
+            $( $(#[doc = $doc])* pub $field: $ty, )*
+        }
+
+        impl Default for CaseConfig {
+            fn default() -> Self {
+                CaseConfig { $( $field: $default, )* }
+            }
+        }
+
+        /// The keys a case file gives (unknown keys are an error).
+        #[derive(Deserialize)]
+        #[serde(deny_unknown_fields)]
+        struct GivenKeys {
+            $( #[serde(default)] $field: Option<$ty>, )*
+        }
+
+        impl GivenKeys {
+            /// `case` with every given key set.
+            fn over(self, mut case: CaseConfig) -> CaseConfig {
+                $( if let Some(v) = self.$field { case.$field = v; } )*
+                case
+            }
+        }
+    };
+}
+
+case_fields! {
     /// Channel water depth d, m.
-    pub depth: f64,
+    depth: f64 = 0.018;
     /// Resolution N: d0 = depth / N (ignored when `dp` is set).
-    pub res: u32,
+    res: u32 = 4;
     /// Particle spacing d0, m (overrides `res`).
-    pub dp: Option<f64>,
+    dp: Option<f64> = None;
     /// Equation of state.
-    pub eos: EosKind,
+    eos: EosKind = EosKind::Gruneisen;
     /// Linear coefficient of the Monaghan viscosity, Eq. (13).
-    pub q1: f64,
+    q1: f64 = 0.1;
     /// Quadratic coefficient of the Monaghan viscosity, Eq. (13).
-    pub q2: f64,
+    q2: f64 = 0.0;
     /// Smoothing-length mode.
-    pub h: SmoothingMode,
+    h: SmoothingMode = SmoothingMode::Static;
     /// Wall model.
-    pub walls: WallKind,
+    walls: WallKind = WallKind::Penalty;
     /// Wall segment length / d0.
-    pub wall_scale: f64,
+    wall_scale: f64 = 1.0;
     /// Speed of sound c0, m/s.
-    pub c0: f64,
+    c0: f64 = 1484.0;
     /// Courant number C_CFL of Eq. (16).
-    pub cfl: f64,
+    cfl: f64 = 0.3;
     /// Time integration scheme.
-    pub integrator: IntegratorKind,
+    integrator: IntegratorKind = IntegratorKind::SymplecticEuler;
     /// End time, s.
-    pub t_end: f64,
+    t_end: f64 = 0.488;
     /// Regular dump interval, s; 0 turns regular dumps off (t = 0, `at` and
     /// `t_end` are still dumped).
-    pub dump_every: f64,
+    dump_every: f64 = 0.05;
     /// Extra exact dump times, s.
-    pub at: Vec<f64>,
+    at: Vec<f64> = Vec::new();
     /// Also write each dump as VTK PolyData (.vtp).
-    pub vtk: bool,
+    vtk: bool = false;
     /// Pressure term of the momentum equation (Eq. (15) or the squared-density form).
-    pub momentum: MomentumForm,
+    momentum: MomentumForm = MomentumForm::Paper;
     /// Factor of Eq. (17): 1/dim (default) or the printed 1/3.
-    pub h_factor: SmoothingFactor,
+    h_factor: SmoothingFactor = SmoothingFactor::InverseDim;
     /// Gruneisen initial internal energy per unit initial volume E0, Pa (J/m^3).
     /// Table 1 prints 3.072e5 "J/kg"; LS-DYNA's E0 is per unit volume, and
     /// the SPEC reads it so (about 34 kPa of background pressure at rest).
-    pub e0: f64,
+    e0: f64 = crate::eos::gruneisen::TABLE1_E0;
     /// Blow-up bound on |rho/rho0 - 1|.
-    pub density_bound: f64,
+    density_bound: f64 = 0.3;
     /// Simulated time between checkpoints (`RUN_DIR/checkpoint`, for
     /// `wetbed run --resume`), s; 0 writes none. Results do not depend on it.
-    pub checkpoint_every: f64,
+    checkpoint_every: f64 = 0.0;
+    /// Smoothing kernel.
+    kernel: KernelKind = KernelKind::CubicSpline;
+    /// Density diffusion (delta-SPH) in the continuity equation.
+    density_diffusion: DiffusionKind = DiffusionKind::None;
+    /// The delta coefficient of the density diffusion (dimensionless).
+    delta: f64 = 0.1;
+    /// Zeroth-order Shepard density filter every this many steps; 0 = off.
+    shepard: u32 = 0;
+    /// The preset the case started from (its values are in the other
+    /// fields; keys given beside it override it).
+    preset: Option<Preset> = None;
+    /// Pressure probe position [x, y], m; none = the dam break's default,
+    /// x = 0.5 m, 1.5 d0 above the bed.
+    probe: Option<[f64; 2]> = None;
+    /// Probe sampling interval, s; 0 = no probe.
+    probe_every: f64 = 1e-4;
 }
 
-impl Default for CaseConfig {
-    fn default() -> Self {
-        CaseConfig {
-            depth: 0.018,
-            res: 4,
-            dp: None,
-            eos: EosKind::Gruneisen,
-            q1: 0.1,
-            q2: 0.0,
-            h: SmoothingMode::Static,
-            walls: WallKind::Penalty,
-            wall_scale: 1.0,
-            c0: 1484.0,
-            cfl: 0.3,
-            integrator: IntegratorKind::SymplecticEuler,
-            t_end: 0.488,
-            dump_every: 0.05,
-            at: Vec::new(),
-            vtk: false,
-            momentum: MomentumForm::Paper,
-            h_factor: SmoothingFactor::InverseDim,
-            e0: crate::eos::gruneisen::TABLE1_E0,
-            density_bound: 0.3,
-            checkpoint_every: 0.0,
+impl<'de> Deserialize<'de> for CaseConfig {
+    /// The given keys over the defaults of their `preset`, if any.
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        let given = GivenKeys::deserialize(d)?;
+        let mut base = CaseConfig::default();
+        if let Some(Some(preset)) = given.preset {
+            preset.apply(&mut base);
         }
+        Ok(given.over(base))
     }
 }
 
@@ -265,6 +348,20 @@ impl CaseConfig {
             return Err(format!("`e0` must be finite, got {}", self.e0));
         }
         positive("density_bound", self.density_bound)?;
+        if !(self.delta >= 0.0 && self.delta.is_finite()) {
+            return Err(format!("`delta` must be >= 0, got {}", self.delta));
+        }
+        if !(self.probe_every >= 0.0 && self.probe_every.is_finite()) {
+            return Err(format!(
+                "`probe_every` must be >= 0 s (0 = off), got {}",
+                self.probe_every
+            ));
+        }
+        if let Some(p) = self.probe.filter(|p| !p.iter().all(|v| v.is_finite())) {
+            return Err(format!(
+                "`probe` must be two finite numbers [x, y], got {p:?}"
+            ));
+        }
         if !(self.checkpoint_every >= 0.0 && self.checkpoint_every.is_finite()) {
             return Err(format!(
                 "`checkpoint_every` must be >= 0 s (0 = off), got {}",
@@ -390,6 +487,35 @@ mod tests {
             ..CaseConfig::default()
         };
         assert!(bad.validate().unwrap_err().contains("res"));
+    }
+
+    /// `preset = "modern"` fills the preset's fields; a key beside it wins;
+    /// c0 = 20 sqrt(9.81 * 0.15) = 20 * 1.2130539 = 24.261079 m/s.
+    #[test]
+    fn preset_fills_fields_and_given_keys_override_it() {
+        let case: CaseConfig = toml::from_str("preset = \"modern\"\ncfl = 0.1\nres = 6\n").unwrap();
+        assert_eq!(case.preset, Some(Preset::Modern));
+        assert_eq!(case.eos, EosKind::Tait);
+        assert_eq!(case.walls, WallKind::Dbc);
+        assert_eq!(case.integrator, IntegratorKind::Leapfrog);
+        assert_eq!(case.density_diffusion, DiffusionKind::Fourtakas);
+        assert!((case.c0 - 24.261_079).abs() < 1e-6, "{}", case.c0);
+        assert_eq!((case.cfl, case.res), (0.1, 6));
+        let plain: CaseConfig = toml::from_str("cfl = 0.1\n").unwrap();
+        assert_eq!(plain.eos, EosKind::Gruneisen);
+    }
+
+    /// A run.json lists every key, so a preset case reads back as itself,
+    /// overrides included.
+    #[test]
+    fn preset_case_round_trips_through_json() {
+        let mut case = CaseConfig::default();
+        Preset::Modern.apply(&mut case);
+        case.eos = EosKind::Morris;
+        case.probe = Some([0.6, 0.01]);
+        let back: CaseConfig =
+            serde_json::from_str(&serde_json::to_string(&case).unwrap()).unwrap();
+        assert_eq!(back, case);
     }
 
     #[test]

@@ -39,7 +39,8 @@ pub mod walls;
 
 pub use bench::{BenchConfig, BenchReport, bench};
 pub use config::{
-    CaseConfig, EosKind, IntegratorKind, MomentumForm, SmoothingFactor, SmoothingMode, WallKind,
+    CaseConfig, DiffusionKind, EosKind, IntegratorKind, KernelKind, MomentumForm, Preset,
+    SmoothingFactor, SmoothingMode, WallKind,
 };
 pub use counters::Counters;
 pub use error::SolverError;

@@ -72,26 +72,11 @@ impl Kernel for CubicSpline {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::kernel::test_support;
 
-    /// Integral of W over the plane: 2 pi int_0^{2h} W(r) r dr, by composite
-    /// Simpson with 20,000 intervals split at the knot r = h (W is piecewise
-    /// cubic, so Simpson is exact up to round-off on each piece).
     #[test]
     fn integrates_to_one_over_the_plane() {
-        let k = CubicSpline;
-        for h in [0.0054, 1.0, 3.7] {
-            let simpson = |a: f64, b: f64, n: usize| {
-                let dr = (b - a) / n as f64;
-                let f = |r: f64| 2.0 * PI * r * k.value(r, h);
-                let mut s = f(a) + f(b);
-                for i in 1..n {
-                    s += f(a + i as f64 * dr) * if i % 2 == 1 { 4.0 } else { 2.0 };
-                }
-                s * dr / 3.0
-            };
-            let total = simpson(0.0, h, 10_000) + simpson(h, 2.0 * h, 10_000);
-            assert!((total - 1.0).abs() < 1e-6, "h = {h}: integral {total}");
-        }
+        test_support::integrates_to_one(&CubicSpline);
     }
 
     /// The printed constant 45/(14 pi) integrates to 45/(14 pi) / (10/(7 pi)) = 2.25.
@@ -101,30 +86,9 @@ mod tests {
         assert!((printed / C_2D - 2.25).abs() < 1e-12);
     }
 
-    /// dW/dr against the central difference (W(r+e) - W(r-e)) / (2e), and the
-    /// gradient factor times r against dW/dr, on both pieces and near 0.
     #[test]
     fn gradient_is_the_derivative() {
-        let k = CubicSpline;
-        let h = 0.0054;
-        for q in [0.05, 0.3, 0.9, 1.2, 1.7, 1.99] {
-            let r = q * h;
-            let e = 1e-6 * h;
-            let fd = (k.value(r + e, h) - k.value(r - e, h)) / (2.0 * e);
-            let exact = k.derivative(r, h);
-            assert!(
-                (fd - exact).abs() <= 1e-6 * exact.abs().max(1.0),
-                "q = {q}: {fd} vs {exact}"
-            );
-            assert!((k.gradient_factor(r, h) * r - exact).abs() <= 1e-9 * exact.abs());
-            let g = k.gradient(0.6 * r, 0.8 * r, h);
-            assert!((g[0] - 0.6 * exact).abs() <= 1e-9 * exact.abs());
-            assert!((g[1] - 0.8 * exact).abs() <= 1e-9 * exact.abs());
-        }
-        assert_eq!(k.value(2.0 * h, h), 0.0);
-        // 2h * (1/h) may round to just below 2: zero up to round-off.
-        assert!(k.gradient_factor(2.0 * h, h).abs() < 1e-12 * C_2D / h.powi(4));
-        assert_eq!(k.gradient_factor(2.0001 * h, h), 0.0);
+        test_support::gradient_is_the_derivative(&CubicSpline, C_2D);
     }
 
     /// W(0, h) = C_2D / h^2 (theta(0) = 1); at h = 1: 10/(7 pi) = 0.454728...
