@@ -2,6 +2,7 @@
 //! (contract 4 of ARCHITECTURE.md).
 
 use crate::output;
+use crate::overlap::{DEFAULT_PROFILE_OFFSET, error_band, offset_profile};
 use crate::read::{RunSource, SourceOptions};
 use crate::stages::{SnapshotPost, SurfaceParams, process_snapshot};
 use crate::{
@@ -91,6 +92,10 @@ pub struct PostOptions {
     pub source: SourceOptions,
     /// Height above the still depth that marks the bore front, m.
     pub front_threshold: f64,
+    /// Vertical offset of the experimental profile for the error band, m:
+    /// the errors against the profile moved down and up by it are written
+    /// beside the error against the profile as digitised.
+    pub profile_offset: f64,
 }
 
 impl Default for PostOptions {
@@ -107,6 +112,7 @@ impl Default for PostOptions {
             out: None,
             source: SourceOptions::default(),
             front_threshold: wetbed_reference::DEFAULT_FRONT_THRESHOLD,
+            profile_offset: DEFAULT_PROFILE_OFFSET,
         }
     }
 }
@@ -132,6 +138,13 @@ pub struct TimeMetrics {
     pub front_sim: Option<f64>,
     /// Bore front of the experiment, m.
     pub front_exp: Option<f64>,
+    /// Overlap error against the profile moved down by the profile offset;
+    /// `None` when the lowered profile has no water in the window.
+    #[serde(default)]
+    pub error_down: Option<f64>,
+    /// Overlap error against the profile moved up by the profile offset.
+    #[serde(default)]
+    pub error_up: Option<f64>,
 }
 
 /// One point of the `--shift auto` scan.
@@ -169,6 +182,22 @@ pub struct Metrics {
     /// Error versus shift, with `--shift auto`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub shift_scan: Option<Vec<ShiftPoint>>,
+    /// Vertical offset of the profile behind the error band, m.
+    #[serde(default)]
+    pub profile_offset: f64,
+    /// Mean error against the profile moved down by `profile_offset`.
+    #[serde(default)]
+    pub mean_error_down: Option<f64>,
+    /// Mean error against the profile moved up by `profile_offset`.
+    #[serde(default)]
+    pub mean_error_up: Option<f64>,
+    /// Lower end of the error band: the smallest of `mean_error`,
+    /// `mean_error_down` and `mean_error_up`.
+    #[serde(default)]
+    pub mean_error_low: Option<f64>,
+    /// Upper end of the error band: the largest of the three.
+    #[serde(default)]
+    pub mean_error_high: Option<f64>,
 }
 
 /// The state of a run at time `t`: the dump at `t` (within
@@ -209,6 +238,12 @@ pub fn post_run(
     opts: &PostOptions,
     progress: &(dyn Fn(usize, usize) + Sync),
 ) -> Result<Metrics, PostError> {
+    if !(opts.profile_offset.is_finite() && opts.profile_offset >= 0.0) {
+        return Err(PostError::Invalid(format!(
+            "the profile offset of the error band must be a length >= 0 m, got {}",
+            opts.profile_offset
+        )));
+    }
     let source = RunSource::open(run_dir, &opts.source)?;
     let reference = match source.depth {
         Some(depth) => wetbed_reference::resolve(&opts.reference, depth),
@@ -257,8 +292,12 @@ pub fn post_run(
             result
         })
         .collect::<Result<Vec<TimeMetrics>, PostError>>()?;
+    let mean_error = per_time.iter().map(|t| t.error).sum::<f64>() / per_time.len() as f64;
+    let mean_error_down = mean_of_all(per_time.iter().map(|t| t.error_down));
+    let mean_error_up = mean_of_all(per_time.iter().map(|t| t.error_up));
+    let band = error_band(mean_error, mean_error_down, mean_error_up);
     let metrics = Metrics {
-        mean_error: per_time.iter().map(|t| t.error).sum::<f64>() / per_time.len() as f64,
+        mean_error,
         per_time,
         shift,
         grid_spacing: opts.grid,
@@ -269,12 +308,24 @@ pub fn post_run(
         wetbed_version: env!("CARGO_PKG_VERSION").to_string(),
         window: spec.window(),
         shift_scan,
+        profile_offset: opts.profile_offset,
+        mean_error_down,
+        mean_error_up,
+        mean_error_low: band.map(|b| b.0),
+        mean_error_high: band.map(|b| b.1),
     };
     if let Some(scan) = &metrics.shift_scan {
         output::write_shift_scan(&out_dir.join("shift_scan.csv"), scan)?;
     }
     output::write_json(&out_dir.join("metrics.json"), &metrics)?;
     Ok(metrics)
+}
+
+/// The mean of values that are all known; `None` when one is not.
+fn mean_of_all(values: impl ExactSizeIterator<Item = Option<f64>>) -> Option<f64> {
+    let n = values.len();
+    let sum = values.sum::<Option<f64>>()?;
+    (n > 0).then(|| sum / n as f64)
 }
 
 /// The candidate shifts; for a scan, only those that keep every compared
@@ -457,6 +508,14 @@ fn post_one_time(
         wetbed_reference::front_position(&ex, &ey, reference.depth, opts.front_threshold)
             .filter(|&x| x < spec.x(spec.nx - 1) - 0.5 * spec.dx);
     let front_exp = profile.front(reference.depth, opts.front_threshold);
+    // The same fluid mask against the profile moved by the digitising
+    // scatter; a lowered profile with no water left in the window has no error.
+    let offset_error = |dy: f64| {
+        let moved = offset_profile(profile, dy).polygon();
+        overlap_error(spec, &post.grid.fluid, &moved, profile.x_window())
+            .ok()
+            .map(|e| e.error)
+    };
     output::write_surface(
         &out_dir.join(format!("surface_{k:02}.csv")),
         &free_surface_profile(&post.mesh),
@@ -474,5 +533,7 @@ fn post_one_time(
         interpolated,
         front_sim,
         front_exp,
+        error_down: offset_error(-opts.profile_offset),
+        error_up: offset_error(opts.profile_offset),
     })
 }
