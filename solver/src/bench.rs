@@ -21,6 +21,12 @@ pub struct BenchConfig {
     pub steps: u64,
     /// Rayon threads.
     pub threads: usize,
+    /// A neighbour-list rebuild (cell sort and list) is forced every this
+    /// many timed steps. The bench starts at rest, where the list would
+    /// never go stale; in the flowing dam break at the physical c0 and CFL
+    /// 0.3 a particle at 2 m/s moves 0.3 h v / c0 = 5e-4 d0 per step, so
+    /// the skin of 0.24 d0 lasts about 245 steps: 100 overstates the cost.
+    pub rebuild_every: u64,
 }
 
 impl Default for BenchConfig {
@@ -33,6 +39,7 @@ impl Default for BenchConfig {
             warmup_steps: 5,
             steps: 200,
             threads: 1,
+            rebuild_every: 100,
         }
     }
 }
@@ -98,14 +105,17 @@ pub fn bench(config: &BenchConfig) -> Result<BenchReport, SolverError> {
         let before = *sim.counters();
         let cpu_before = process_cpu_s();
         let start = Instant::now();
-        for _ in 0..config.steps {
+        for step in 0..config.steps {
+            if step % config.rebuild_every.max(1) == 0 {
+                sim.invalidate_neighbours();
+            }
             sim.step(f64::INFINITY)?;
         }
         let wall_s = start.elapsed().as_secs_f64();
         let cpu_s = process_cpu_s()
             .zip(cpu_before)
             .map(|(after, before)| after - before);
-        let counters = difference(sim.counters(), &before);
+        let counters = *sim.counters() - before;
         let particles = sim.particles().len();
         Ok(BenchReport {
             threads: config.threads,
@@ -122,19 +132,4 @@ pub fn bench(config: &BenchConfig) -> Result<BenchReport, SolverError> {
             counters,
         })
     })
-}
-
-/// Counters accumulated between two snapshots.
-fn difference(after: &Counters, before: &Counters) -> Counters {
-    Counters {
-        neighbour_search_s: after.neighbour_search_s - before.neighbour_search_s,
-        eos_s: after.eos_s - before.eos_s,
-        pair_loop_s: after.pair_loop_s - before.pair_loop_s,
-        walls_s: after.walls_s - before.walls_s,
-        integration_s: after.integration_s - before.integration_s,
-        checks_s: after.checks_s - before.checks_s,
-        evaluations: after.evaluations - before.evaluations,
-        pairs: after.pairs - before.pairs,
-        particle_evaluations: after.particle_evaluations - before.particle_evaluations,
-    }
 }

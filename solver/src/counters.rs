@@ -7,7 +7,7 @@ use serde::Serialize;
 /// Accumulated wall time per stage and work counts.
 #[derive(Debug, Clone, Copy, Default, Serialize)]
 pub struct Counters {
-    /// Sorting by cell and building the cell ranges, s.
+    /// Staleness checks of the neighbour list, and its rebuilds (cell sort and list), s.
     pub neighbour_search_s: f64,
     /// Equation of state and packing the pair data, s.
     pub eos_s: f64,
@@ -19,6 +19,8 @@ pub struct Counters {
     pub integration_s: f64,
     /// Blow-up checks, s.
     pub checks_s: f64,
+    /// Neighbour-list builds (each with a cell sort).
+    pub neighbour_builds: u64,
     /// Rate evaluations (pair loops run).
     pub evaluations: u64,
     /// Ordered pair evaluations (i, j) with r_ij < 2 hbar.
@@ -36,6 +38,25 @@ impl Counters {
             + self.walls_s
             + self.integration_s
             + self.checks_s
+    }
+}
+
+/// The counters accumulated between two snapshots (`after - before`).
+impl std::ops::Sub for Counters {
+    type Output = Counters;
+    fn sub(self, before: Counters) -> Counters {
+        Counters {
+            neighbour_search_s: self.neighbour_search_s - before.neighbour_search_s,
+            eos_s: self.eos_s - before.eos_s,
+            pair_loop_s: self.pair_loop_s - before.pair_loop_s,
+            walls_s: self.walls_s - before.walls_s,
+            integration_s: self.integration_s - before.integration_s,
+            checks_s: self.checks_s - before.checks_s,
+            neighbour_builds: self.neighbour_builds - before.neighbour_builds,
+            evaluations: self.evaluations - before.evaluations,
+            pairs: self.pairs - before.pairs,
+            particle_evaluations: self.particle_evaluations - before.particle_evaluations,
+        }
     }
 }
 

@@ -10,6 +10,8 @@
 
 use std::ops::Range;
 
+use rayon::prelude::*;
+
 use crate::particles::{Particles, PermuteScratch};
 
 /// The cell-linked list of one step.
@@ -101,6 +103,126 @@ impl CellGrid {
     }
 }
 
+/// Particles per block of the list build and of the pair loop: blocks are
+/// processed in parallel and joined in index order, so nothing depends on
+/// the thread count.
+pub const BLOCK: usize = 512;
+
+/// A Verlet neighbour list: for each particle, the particles that were
+/// within the pair support plus a `skin` when it was built, in the fixed
+/// walk order of [`CellGrid::neighbour_rows`] (compressed rows: the
+/// candidates of particle i are `j[start[i]..start[i + 1]]`).
+///
+/// Why: at the physical c0 a particle moves about 1e-3 d0 per step, so the
+/// cell sort and the 3 x 3 cell walk (about 52 candidates for 19 pairs) can
+/// be done once per hundreds of steps; the passes in between walk about 24
+/// candidates. The list stays exact (never misses a pair) while
+/// `2 max|x - x_ref| + support max(h - h_ref) <= skin`: a pair closer than
+/// `support hbar` now was closer than `support hbar_ref + skin` at the build.
+#[derive(Debug, Clone, Default)]
+pub struct NeighbourList {
+    start: Vec<u32>,
+    j: Vec<u32>,
+    x_ref: Vec<f64>,
+    y_ref: Vec<f64>,
+    h_ref: Vec<f64>,
+    skin: f64,
+}
+
+impl NeighbourList {
+    /// Candidates of particle i (indices in the current memory order).
+    #[inline]
+    pub fn candidates(&self, i: usize) -> &[u32] {
+        &self.j[self.start[i] as usize..self.start[i + 1] as usize]
+    }
+
+    /// Offset of particle i's first candidate in the flat slot arrays.
+    #[inline]
+    pub fn offset(&self, i: usize) -> usize {
+        self.start[i] as usize
+    }
+
+    /// Total candidate slots (the size of per-slot caches).
+    pub fn slots(&self) -> usize {
+        self.j.len()
+    }
+
+    /// The positions x, y and smoothing lengths h of the list's build (memory
+    /// order), `None` before the first build: with the memory order, all a
+    /// checkpoint needs to build the same list again.
+    pub fn reference(&self) -> Option<[&[f64]; 3]> {
+        (!self.start.is_empty()).then_some([&self.x_ref[..], &self.y_ref[..], &self.h_ref[..]])
+    }
+
+    /// Forgets the list: the next [`NeighbourList::is_stale`] is true.
+    pub fn invalidate(&mut self) {
+        self.start.clear();
+    }
+
+    /// True when the list may miss a pair of the current state: never
+    /// built, another particle count, or moved or grown past the skin.
+    pub fn is_stale(&self, particles: &Particles, support: f64) -> bool {
+        if self.x_ref.len() != particles.len() || self.start.is_empty() {
+            return true;
+        }
+        let (moved2, grown) = (0..particles.len())
+            .into_par_iter()
+            .with_min_len(4096)
+            .map(|i| {
+                let dx = particles.x[i] - self.x_ref[i];
+                let dy = particles.y[i] - self.y_ref[i];
+                (dx * dx + dy * dy, particles.h[i] - self.h_ref[i])
+            })
+            .reduce(|| (0.0, 0.0), |a, b| (a.0.max(b.0), a.1.max(b.1)));
+        2.0 * moved2.sqrt() + support * grown > self.skin
+    }
+
+    /// Builds the list for the current state of `particles`, which `grid`
+    /// was rebuilt for (sorted by cell): j is a candidate of i when
+    /// |x_ij| < support hbar_ij + skin. The grid's cells must be at least
+    /// `support h_max + skin` wide.
+    pub fn build(&mut self, grid: &CellGrid, particles: &Particles, support: f64, skin: f64) {
+        let n = particles.len();
+        let (x, y, h) = (&particles.x, &particles.y, &particles.h);
+        let blocks: Vec<(Vec<u32>, Vec<u32>)> = (0..n.div_ceil(BLOCK))
+            .into_par_iter()
+            .map(|b| {
+                let range = b * BLOCK..((b + 1) * BLOCK).min(n);
+                let mut counts = Vec::with_capacity(range.len());
+                let mut js = Vec::with_capacity(range.len() * 32);
+                for i in range {
+                    let before = js.len();
+                    for row in grid.neighbour_rows(i) {
+                        for k in row {
+                            let (dx, dy) = (x[i] - x[k], y[i] - y[k]);
+                            let reach = support * 0.5 * (h[i] + h[k]) + skin;
+                            if k != i && dx * dx + dy * dy < reach * reach {
+                                js.push(k as u32);
+                            }
+                        }
+                    }
+                    counts.push((js.len() - before) as u32);
+                }
+                (counts, js)
+            })
+            .collect();
+        self.start.clear();
+        self.start.push(0);
+        self.j.clear();
+        for (counts, js) in blocks {
+            for c in counts {
+                let last = *self.start.last().unwrap_or(&0);
+                self.start.push(last + c);
+            }
+            self.j.extend_from_slice(&js);
+        }
+        self.x_ref.clone_from(x);
+        self.y_ref.clone_from(y);
+        self.h_ref.clone_from(h);
+        self.skin = skin;
+    }
+}
+
 /// Cell number (row by row) of a point in the grid with origin (x0, y0),
 /// inverse cell size `inv` and `ncx` cells per row.
 #[inline]
@@ -148,5 +270,56 @@ mod tests {
                 }
             }
         }
+    }
+
+    /// The list holds every pair within the support while the particles
+    /// move less than the skin allows, and says so when they move more.
+    #[test]
+    fn list_stays_exact_within_the_skin() {
+        let mut p = Particles::default();
+        let mut seed = 777u64;
+        let mut next = || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let h = 0.01;
+        for _ in 0..400 {
+            p.push(0, [next() * 0.2, next() * 0.1], 1000.0, h, 0.1);
+        }
+        let (support, skin) = (2.0, 0.004);
+        let mut grid = CellGrid::default();
+        grid.rebuild(&mut p, support * h + skin);
+        let mut list = NeighbourList::default();
+        assert!(list.is_stale(&p, support));
+        list.build(&grid, &p, support, skin);
+        assert!(!list.is_stale(&p, support));
+        // Every particle moves by just under skin / 2 in a random direction.
+        for i in 0..p.len() {
+            let a = 2.0 * std::f64::consts::PI * next();
+            p.x[i] += 0.4999 * skin * a.cos();
+            p.y[i] += 0.4999 * skin * a.sin();
+        }
+        assert!(!list.is_stale(&p, support));
+        for i in 0..p.len() {
+            for j in 0..p.len() {
+                let d = (p.x[i] - p.x[j]).hypot(p.y[i] - p.y[j]);
+                if i != j && d < support * h {
+                    assert!(
+                        list.candidates(i).contains(&(j as u32)),
+                        "pair {i} {j} at {d} missed"
+                    );
+                }
+            }
+        }
+        p.x[7] += 0.5 * skin;
+        assert!(
+            list.is_stale(&p, support),
+            "a move past the skin must be seen"
+        );
+        p.x[7] -= 0.5 * skin;
+        p.h[3] += 0.5 * skin;
+        assert!(list.is_stale(&p, support), "growth of h must be seen");
     }
 }

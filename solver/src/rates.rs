@@ -8,18 +8,18 @@
 //! Euler on that coupling and grows without strong viscosity (measured: the
 //! d = 38 mm case with q1 = 0.1 blew up at 0.027 s).
 //!
-//! Determinism: each particle gathers over its neighbours, visiting the 3
-//! rows of cells of [`CellGrid::neighbour_rows`] in order and the particles
-//! of each row in their sorted order. Every sum of particle i is therefore
-//! formed in one fixed order that depends only on the particle state, and
-//! writes go only to i's own slot: the results are bit-identical for any
-//! number of threads and any rayon work split. (The price: each pair is
-//! evaluated from both sides, i.e. twice.)
+//! Determinism: each particle gathers over the candidates of its
+//! [`NeighbourList`] row, in the list's fixed order (the cell walk order at
+//! the list's build, which depends only on the particle state). Every sum of
+//! particle i is therefore formed in one fixed order, and writes go only to
+//! i's own slot: the results are bit-identical for any number of threads
+//! and any rayon work split. (The price: each pair is evaluated from both
+//! sides, i.e. twice.)
 
 use rayon::prelude::*;
 
 use crate::kernel::Kernel;
-use crate::neighbours::CellGrid;
+use crate::neighbours::{BLOCK, NeighbourList};
 use crate::viscosity::monaghan_viscosity;
 
 /// What the pair loop reads of each particle, packed so that a neighbour's
@@ -168,25 +168,19 @@ impl PairInteraction for Momentum {
     }
 }
 
-/// Room per particle in the [`PairCache`]: enough for the lattice's 19
-/// neighbours at h = 1.2 d0 compressed by half, or h up to 1.5 h0; a
-/// particle with more is walked again instead of replayed.
-pub const CACHE_STRIDE: usize = 48;
-
-/// The neighbours (index and kernel factor f) each particle met in the last
-/// recorded walk, in walk order, so that a second pass over the same
-/// positions and smoothing lengths replays them instead of walking the
-/// cells again (same pairs, same order: the sums are bit-identical).
+/// The kernel factor f of every candidate slot of the [`NeighbourList`]
+/// at the positions and smoothing lengths of the last computing pass (0 for
+/// a candidate outside the support), so that a second pass over the same
+/// state replays them instead of evaluating the kernel again (same pairs,
+/// same order: the sums are bit-identical).
 #[derive(Debug, Clone, Default)]
 pub struct PairCache {
-    len: Vec<u32>,
-    j: Vec<u32>,
     f: Vec<f64>,
     valid: bool,
 }
 
 impl PairCache {
-    /// Forgets the recorded pairs (after a sort, a drift or a change of h).
+    /// Forgets the factors (after a drift, a change of h or a new list).
     pub fn invalidate(&mut self) {
         self.valid = false;
     }
@@ -197,103 +191,101 @@ impl PairCache {
 }
 
 /// Runs one pass of the pair loop over all particles (in parallel on the
-/// current rayon pool) and writes each particle's sum into `out`. With a
-/// valid `cache` the pairs are replayed from it; otherwise the cells are
-/// walked and the pairs recorded into it.
+/// current rayon pool, in blocks of [`BLOCK`] particles) and writes each
+/// particle's sum into `out`. With a valid `cache` the kernel factors are
+/// replayed from it; otherwise they are evaluated and recorded.
 pub fn pair_sums<K: Kernel, I: PairInteraction>(
     kernel: &K,
-    grid: &CellGrid,
+    list: &NeighbourList,
     data: &[PairData],
     interaction: &I,
     out: &mut [I::Sum],
     cache: &mut PairCache,
 ) {
-    let n = data.len();
-    if cache.valid {
-        let c = &*cache;
-        out.par_iter_mut()
-            .enumerate()
-            .with_min_len(256)
-            .for_each(|(i, s)| {
-                let count = c.len[i] as usize;
-                *s = if count <= CACHE_STRIDE {
-                    replay(
-                        data,
-                        interaction,
-                        i,
-                        &c.j[i * CACHE_STRIDE..][..count],
-                        &c.f[i * CACHE_STRIDE..][..count],
-                    )
-                } else {
-                    walk(kernel, grid, data, interaction, i, &mut [], &mut []).0
-                };
-            });
-        return;
-    }
-    cache.len.resize(n, 0);
-    cache.j.resize(n * CACHE_STRIDE, 0);
-    cache.f.resize(n * CACHE_STRIDE, 0.0);
-    out.par_iter_mut()
-        .zip(cache.len.par_iter_mut())
-        .zip(
-            cache
-                .j
-                .par_chunks_mut(CACHE_STRIDE)
-                .zip(cache.f.par_chunks_mut(CACHE_STRIDE)),
-        )
+    let replay = cache.valid;
+    cache.f.resize(list.slots(), 0.0);
+    let blocks = slot_blocks(list, &mut cache.f, data.len());
+    out.par_chunks_mut(BLOCK)
+        .zip(blocks)
         .enumerate()
-        .with_min_len(256)
-        .for_each(|(i, ((s, len), (js, fs)))| {
-            let (sum, count) = walk(kernel, grid, data, interaction, i, js, fs);
-            *s = sum;
-            *len = count as u32;
+        .for_each(|(b, (sums, fs))| {
+            let first = b * BLOCK;
+            let base = list.offset(first);
+            for (k, s) in sums.iter_mut().enumerate() {
+                let i = first + k;
+                let f = &mut fs[list.offset(i) - base..list.offset(i + 1) - base];
+                let js = list.candidates(i);
+                *s = if replay {
+                    replay_pairs(data, interaction, i, js, f)
+                } else {
+                    evaluate_pairs(kernel, data, interaction, i, js, f)
+                };
+            }
         });
     cache.valid = true;
 }
 
-/// The sum of particle i over its neighbours, walking the 3 x 3 cells: the
-/// body of the pair loop. Records the first `js.len()` pairs (index, f) and
-/// returns the sum and the number of pairs.
+/// The per-slot cache split at block boundaries: block b holds the slots of
+/// particles b BLOCK .. (b + 1) BLOCK.
+fn slot_blocks<'a>(list: &NeighbourList, mut rest: &'a mut [f64], n: usize) -> Vec<&'a mut [f64]> {
+    let mut blocks = Vec::with_capacity(n.div_ceil(BLOCK));
+    let mut done = 0;
+    for b in 0..n.div_ceil(BLOCK) {
+        let end = list.offset(((b + 1) * BLOCK).min(n));
+        let (head, tail) = std::mem::take(&mut rest).split_at_mut(end - done);
+        blocks.push(head);
+        rest = tail;
+        done = end;
+    }
+    blocks
+}
+
+/// The sum of particle i over its candidates `js`: the body of the pair
+/// loop. Evaluates the kernel factor of each candidate within the support
+/// and records it in `fs` (0 outside).
 #[inline]
-fn walk<K: Kernel, I: PairInteraction>(
+fn evaluate_pairs<K: Kernel, I: PairInteraction>(
     kernel: &K,
-    grid: &CellGrid,
     data: &[PairData],
     interaction: &I,
     i: usize,
-    js: &mut [u32],
+    js: &[u32],
     fs: &mut [f64],
-) -> (I::Sum, usize) {
+) -> I::Sum {
     let me = &data[i];
     let support = kernel.support_factor();
     let mut s = I::Sum::default();
-    let mut count = 0;
-    for row in grid.neighbour_rows(i) {
-        let start = row.start;
-        for (k, o) in data[row].iter().enumerate() {
-            let dx = me.x - o.x;
-            let dy = me.y - o.y;
-            let r2 = dx * dx + dy * dy;
-            let h = 0.5 * (me.h + o.h);
-            let reach = support * h;
-            if r2 >= reach * reach || start + k == i {
-                continue;
-            }
-            let f = kernel.gradient_factor(r2.sqrt(), h);
-            interaction.add(me, o, &Pair { dx, dy, r2, h, f }, &mut s);
-            if count < js.len() {
-                js[count] = (start + k) as u32;
-                fs[count] = f;
-            }
-            count += 1;
+    for (&j, f) in js.iter().zip(fs) {
+        let o = &data[j as usize];
+        let dx = me.x - o.x;
+        let dy = me.y - o.y;
+        let r2 = dx * dx + dy * dy;
+        let h = 0.5 * (me.h + o.h);
+        let reach = support * h;
+        if r2 >= reach * reach {
+            *f = 0.0;
+            continue;
         }
+        *f = kernel.gradient_factor(r2.sqrt(), h);
+        interaction.add(
+            me,
+            o,
+            &Pair {
+                dx,
+                dy,
+                r2,
+                h,
+                f: *f,
+            },
+            &mut s,
+        );
     }
-    (s, count)
+    s
 }
 
-/// The sum of particle i over recorded pairs.
+/// The sum of particle i over the recorded factors (0: outside the support).
 #[inline]
-fn replay<I: PairInteraction>(
+fn replay_pairs<I: PairInteraction>(
     data: &[PairData],
     interaction: &I,
     i: usize,
@@ -303,6 +295,9 @@ fn replay<I: PairInteraction>(
     let me = &data[i];
     let mut s = I::Sum::default();
     for (&j, &f) in js.iter().zip(fs) {
+        if f == 0.0 {
+            continue;
+        }
         let o = &data[j as usize];
         let dx = me.x - o.x;
         let dy = me.y - o.y;

@@ -1,6 +1,5 @@
 //! The simulation: the particle state and the step that advances it.
 
-pub mod checkpoint;
 
 use std::time::Instant;
 
@@ -14,7 +13,7 @@ use crate::error::SolverError;
 use crate::geometry::Geometry;
 use crate::integrator::{self, Integrator};
 use crate::kernel::{CubicSpline, Kernel};
-use crate::neighbours::CellGrid;
+use crate::neighbours::{CellGrid, NeighbourList};
 use crate::particles::{Particles, kind};
 use crate::rates::{
     Continuity, DivergenceSums, ForceSums, Momentum, PairCache, PairData, PressureSplit, pair_sums,
@@ -22,6 +21,12 @@ use crate::rates::{
 use crate::smoothing::SmoothingLength;
 use crate::timestep::{courant_step, fit_to_target, force_step};
 use crate::walls::{PenaltyContact, WallModel};
+
+/// Skin of the neighbour list over the pair support 2 h0: list candidates
+/// reach 10 % beyond the support (about 24 candidates per particle for 19
+/// pairs on the lattice); the list is rebuilt when twice the largest
+/// displacement since the build exceeds the skin (0.24 d0).
+const SKIN_OVER_SUPPORT: f64 = 0.1;
 
 /// The rates of change of every particle (sorted order, like [`Particles`]).
 #[derive(Debug, Clone, Default)]
@@ -53,10 +58,15 @@ pub struct Simulation {
     particles: Particles,
     grid: CellGrid,
     cell_size: f64,
+    /// Verlet list of the pair loop, rebuilt (with a cell sort) only when
+    /// particles have moved or grown past its skin.
+    neighbours: NeighbourList,
+    /// Skin of the list, m.
+    skin: f64,
     data: Vec<PairData>,
     divergence: Vec<DivergenceSums>,
     forces: Vec<ForceSums>,
-    /// Pairs of the last walk, replayed by a second pass at the same positions.
+    /// Kernel factors of the last pass, replayed by a second pass at the same positions.
     cache: PairCache,
     rates: Rates,
     /// min_i 0.25 sqrt(h_i / |a_i|) of the last momentum pass, s.
@@ -100,6 +110,7 @@ impl Simulation {
         }
         let n = particles.len();
         let smoothing = SmoothingLength::new(case.h, case.h_factor, h0);
+        let skin = SKIN_OVER_SUPPORT * CubicSpline.support_factor() * h0;
         Ok(Simulation {
             d0,
             h0,
@@ -121,9 +132,11 @@ impl Simulation {
             },
             particles,
             grid: CellGrid::default(),
-            // Cells of the largest support h can ever reach, so that the grid
-            // stays valid when h changes between sorts.
-            cell_size: CubicSpline.support_factor() * smoothing.h_max(),
+            // Cells of the largest support h can ever reach plus the skin, so
+            // that the list build finds every candidate whatever h is.
+            cell_size: CubicSpline.support_factor() * smoothing.h_max() + skin,
+            neighbours: NeighbourList::default(),
+            skin,
             data: vec![PairData::default(); n],
             divergence: vec![DivergenceSums::default(); n],
             forces: vec![ForceSums::default(); n],
@@ -187,7 +200,7 @@ impl Simulation {
     /// force criterion from the accelerations of the previous step's
     /// momentum pass (gravity before the first).
     pub fn step(&mut self, target: f64) -> Result<bool, SolverError> {
-        self.sort();
+        self.update_neighbours();
         let start = Instant::now();
         let (dt, lands) =
             fit_to_target(self.courant_step().min(self.force_step), target - self.time);
@@ -215,6 +228,36 @@ impl Simulation {
         Ok(())
     }
 
+    /// The neighbour list's build state for a checkpoint (see
+    /// [`NeighbourList::reference`]).
+    pub(crate) fn neighbour_reference(&self) -> Option<[&[f64]; 3]> {
+        self.neighbours.reference()
+    }
+
+    /// Builds again the neighbour list whose build state a checkpoint
+    /// recorded: the grid of those positions sorts nothing (they are in
+    /// cell order already), so the list is the one of the uninterrupted
+    /// run, candidate for candidate. Fails when the order is not theirs.
+    pub(crate) fn restore_neighbours(&mut self, [x, y, h]: [Vec<f64>; 3]) -> Result<(), String> {
+        let mut at_build = self.particles.clone();
+        (at_build.x, at_build.y, at_build.h) = (x, y, h);
+        self.grid.rebuild(&mut at_build, self.cell_size);
+        if at_build.id != self.particles.id {
+            return Err("the neighbour-list positions are not in the particles' cell order".into());
+        }
+        let support = self.kernel.support_factor();
+        self.neighbours
+            .build(&self.grid, &at_build, support, self.skin);
+        Ok(())
+    }
+
+    /// Makes the next step sort the particles and build the neighbour list
+    /// whether or not it is stale (the benchmark uses it to include the
+    /// rebuild cost at the rate of a flowing run).
+    pub fn invalidate_neighbours(&mut self) {
+        self.neighbours.invalidate();
+    }
+
     /// Eq. (16) over all particles at the current state, s.
     fn courant_step(&self) -> f64 {
         let (p, eos, cfl) = (&self.particles, self.eos.as_ref(), self.cfl);
@@ -232,11 +275,18 @@ impl Simulation {
             .reduce(|| f64::INFINITY, f64::min)
     }
 
-    /// Sorts the particles by cell and rebuilds the cell ranges (the
-    /// neighbour search of the following passes).
-    pub(crate) fn sort(&mut self) {
+    /// Makes the neighbour list valid for the current state: when it is
+    /// stale, sorts the particles by cell and builds it again. Invalidates
+    /// the kernel-factor cache (positions changed since the last pass).
+    pub(crate) fn update_neighbours(&mut self) {
         let now = Instant::now();
-        self.grid.rebuild(&mut self.particles, self.cell_size);
+        let support = self.kernel.support_factor();
+        if self.neighbours.is_stale(&self.particles, support) {
+            self.grid.rebuild(&mut self.particles, self.cell_size);
+            self.neighbours
+                .build(&self.grid, &self.particles, support, self.skin);
+            self.counters.neighbour_builds += 1;
+        }
         self.cache.invalidate();
         lap(&mut self.counters.neighbour_search_s, now);
     }
@@ -278,13 +328,13 @@ impl Simulation {
     }
 
     /// The continuity pass at the current state: drho/dt by Eq. (1) and
-    /// dh/dt by Eq. (17). Needs a [`Simulation::sort`] since the last drift.
+    /// dh/dt by Eq. (17). Needs [`Simulation::update_neighbours`] since the last drift.
     pub(crate) fn continuity_rates(&mut self) {
         self.pack(false);
         let now = Instant::now();
         pair_sums(
             &self.kernel,
-            &self.grid,
+            &self.neighbours,
             &self.data,
             &Continuity,
             &mut self.divergence,
@@ -305,13 +355,13 @@ impl Simulation {
     }
 
     /// The momentum pass at the current state for time t: Eq. (15), the
-    /// walls and gravity. Needs a [`Simulation::sort`] since the last drift.
+    /// walls and gravity. Needs [`Simulation::update_neighbours`] since the last drift.
     pub(crate) fn momentum_rates(&mut self, t: f64) {
         self.pack(true);
         let mut now = Instant::now();
         pair_sums(
             &self.kernel,
-            &self.grid,
+            &self.neighbours,
             &self.data,
             &self.momentum,
             &mut self.forces,

@@ -20,6 +20,11 @@ pub struct BenchSolverArgs {
     /// Resolution N of the depth-0.018 case (10: about 26,500 particles).
     #[arg(long, default_value_t = 10)]
     res: u32,
+    /// Force a neighbour-list rebuild every this many timed steps (a
+    /// flowing run at the physical c0 rebuilds about every 245 steps; the
+    /// bench starts at rest, where it never would).
+    #[arg(long, default_value_t = 100)]
+    rebuild_every: u64,
     /// Print one JSON object per thread count (one line each) instead of a table.
     #[arg(long)]
     json: bool,
@@ -27,8 +32,10 @@ pub struct BenchSolverArgs {
 
 /// Runs the benchmark for each thread count and prints a table or JSON lines.
 pub fn execute(args: BenchSolverArgs) -> anyhow::Result<()> {
-    if args.threads == Some(0) || args.steps == 0 || args.res == 0 {
-        return Err(bad_input("--threads, --steps and --res must be at least 1"));
+    if args.threads == Some(0) || args.steps == 0 || args.res == 0 || args.rebuild_every == 0 {
+        return Err(bad_input(
+            "--threads, --steps, --res and --rebuild-every must be at least 1",
+        ));
     }
     let thread_counts = match args.threads {
         Some(n) => vec![n],
@@ -42,6 +49,7 @@ pub fn execute(args: BenchSolverArgs) -> anyhow::Result<()> {
             },
             steps: args.steps,
             threads,
+            rebuild_every: args.rebuild_every,
             ..BenchConfig::default()
         };
         let report = wetbed_solver::bench(&config)?;
@@ -85,5 +93,9 @@ fn print_table(r: &BenchReport) {
         share(c.walls_s),
         share(c.integration_s),
         share(c.checks_s)
+    );
+    println!(
+        "  neighbour lists built: {} in {} steps",
+        c.neighbour_builds, r.steps
     );
 }

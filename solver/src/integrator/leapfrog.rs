@@ -20,7 +20,7 @@ impl Integrator for Leapfrog {
         sim.kick_velocity(half);
         sim.kick_smoothing(half);
         sim.drift(dt);
-        sim.sort();
+        sim.update_neighbours();
         sim.momentum_rates(t + dt);
         sim.kick_velocity(half);
         sim.continuity_rates();
