@@ -195,12 +195,12 @@ mod tests {
     }
 
     /// One pair at r = d0 along x: q = 1/1.2, theta'(q)/q = -3 + 2.25 q =
-    /// -1.125, F = C_2D / h^4 * -1.125 = 0.454728 / 2.0736e-8 * -1.125 =
-    /// -2.4670595e7 1/m^4. Molteni: 2 * 1.2 * 0.012 * (1000 - 1010) * F * 1e-4
-    /// = 2 * 0.0144 * -10 * -2467.0595 = +710.51 kg/(m^3 s): i, the lighter,
-    /// gains density. Fourtakas with j 1 cm below i: rho^H_ji = 1000 * 9.81
-    /// * 0.01 / 144 = 0.68125, rho^T_ji = 10 - 0.68125 = 9.31875, rate =
-    /// -2 * 0.0144 * 9.31875 * F * 1e-4 = 662.11 kg/(m^3 s).
+    /// -1.125, so F = C_2D / h^4 (-1.125) = 0.454728 / 2.0736e-8 (-1.125) =
+    /// -2.4670595e7 1/m^4. Molteni: 2 (1.2) (0.012) (1000 - 1010) F (1e-4) =
+    /// 2 (0.0144) (-10) (-2467.0595) = +710.51 kg/(m^3 s): i, the lighter,
+    /// gains density. Fourtakas with j 1 cm below i: rho^H_ji = 1000 (9.81)
+    /// (0.01) / 144 = 0.68125, rho^T_ji = 10 - 0.68125 = 9.31875, and the
+    /// rate is (-2) (0.0144) (9.31875) F (1e-4) = 662.11 kg/(m^3 s).
     #[test]
     fn one_pair_by_hand() {
         let f = CubicSpline.gradient_factor(D0, H);
