@@ -7,7 +7,18 @@
 //! per value, a paired axis such as the paper's `(q1, q2)` has tables as
 //! values and sets both keys at once. A case is one choice per axis; its
 //! parameters are the fixed table with the chosen values merged over it,
-//! and the solver's defaults fill the rest when it is deserialised.
+//! and the solver's defaults fill the rest when it is deserialised. Any
+//! `CaseConfig` key can be an axis (`walls`, `kernel`, `density_diffusion`,
+//! `delta`, `shepard`, `preset`, ...): nothing here knows the keys.
+//!
+//! # Parts: a union of products
+//!
+//! A matrix is the full product of its axes unless it lists `parts`. Each
+//! part picks, per axis, the indices of the values it combines; the matrix
+//! is the union of the parts' products. The `open-questions` matrix is the
+//! product walls x viscosity x resolution x c0 plus the `modern` preset at
+//! each resolution: the preset sets walls, viscosity and c0 itself, so its
+//! part picks the empty value `{}` (no parameter) on those axes.
 //!
 //! # Case ids
 //!
@@ -16,11 +27,14 @@
 //! and gives no token. A value's token is the axis's `labels` entry when the
 //! axis has labels, else the axis `prefix` followed by the value rendered:
 //! a string as itself, a number in its shortest form (`1.0` is `1`), a
-//! table's values in the order of their sorted keys joined by `-`. Any
-//! character outside `A-Z a-z 0-9 . + -` becomes `-`, so an id is a safe
-//! directory name everywhere. A matrix whose ids collide is rejected. Ids do
-//! not depend on `--filter` or `--shard`, so the same case keeps its
-//! directory whatever part of the matrix is run.
+//! table's values in the order of their sorted keys joined by `-`. A value
+//! that sets no parameter (`{}`), or whose label is empty, gives no token
+//! (so `modern_res6`, not `modern_-_res6`). Any character outside
+//! `A-Z a-z 0-9 . + -` becomes `-`, so an id is a safe directory name
+//! everywhere. A matrix whose ids collide is rejected. Ids do not depend on
+//! `--filter` or `--shard`, so the same case keeps its directory whatever
+//! part of the matrix is run; adding parts or axes with one value leaves
+//! the ids of a matrix unchanged.
 
 use std::fmt;
 use std::path::Path;
@@ -66,7 +80,15 @@ pub struct Matrix {
     pub reference: Option<String>,
     /// Time shift t_exp - t_sim of the comparison, s (`None`: post's default).
     pub shift: Option<f64>,
+    /// The sub-products that make the matrix; empty: the whole product.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub parts: Vec<Part>,
 }
+
+/// One sub-product of a matrix: for each axis, in axis order, the indices
+/// of the values this part combines.
+#[derive(Clone, Debug, Serialize, PartialEq)]
+pub struct Part(pub Vec<Vec<usize>>);
 
 /// One case of a matrix: its id, the axis values chosen and its parameters.
 #[derive(Clone, Debug, PartialEq)]
@@ -124,13 +146,25 @@ impl Axis {
         render_table(&self.values[index])
     }
 
-    /// The case-id token of value `index`.
+    /// The case-id token of value `index`; empty for a value that sets no
+    /// parameter or is labelled "" (it is then left out of the id).
     pub fn token(&self, index: usize) -> String {
         let raw = match &self.labels {
             Some(labels) => labels[index].clone(),
+            None if self.values[index].is_empty() => String::new(),
             None => format!("{}{}", self.prefix, self.render(index)),
         };
         filesystem_safe(&raw)
+    }
+
+    /// The axis with the empty value `{}` appended: the choice of a part
+    /// to which the axis does not apply (it sets nothing, gives no token).
+    pub fn with_empty_value(mut self) -> Self {
+        self.values.push(Params::new());
+        if let Some(labels) = &mut self.labels {
+            labels.push(String::new());
+        }
+        self
     }
 }
 
@@ -182,22 +216,97 @@ impl Matrix {
             .filter(|(_, a)| a.values.len() > 1)
     }
 
-    /// Number of cases (the product of the axis lengths).
-    pub fn len(&self) -> usize {
-        self.axes.iter().map(|a| a.values.len()).product()
+    /// The parts of the matrix: its own, or the whole product as one part.
+    fn effective_parts(&self) -> Vec<Part> {
+        if !self.parts.is_empty() {
+            return self.parts.clone();
+        }
+        Part::whole(&self.axes).into_iter().collect::<Vec<Part>>()
     }
 
-    /// Every case, in axis order (the last axis varies fastest), each
-    /// checked with `check`. Fails on an invalid case or colliding ids.
+    /// Number of cases (the sum over the parts of their products).
+    pub fn len(&self) -> usize {
+        self.effective_parts()
+            .iter()
+            .map(|p| p.0.iter().map(Vec::len).product::<usize>())
+            .sum()
+    }
+
+    /// Every case, part by part, in axis order (the last axis varies
+    /// fastest), each checked with `check`. Fails on an invalid case, a part
+    /// that does not fit the axes, or colliding ids.
     pub fn cases(&self, check: CaseCheck) -> Result<Vec<Case>, MatrixError> {
         let mut cases = Vec::with_capacity(self.len());
-        let mut choice = vec![0; self.axes.len()];
-        for _ in 0..self.len() {
-            cases.push(self.case(&choice, check)?);
-            advance(&mut choice, &self.axes);
+        for (k, part) in self.effective_parts().iter().enumerate() {
+            self.check_part(k, part)?;
+            let count: usize = part.0.iter().map(Vec::len).product();
+            let mut position = vec![0; self.axes.len()];
+            for _ in 0..count {
+                let choice: Vec<usize> = part.0.iter().zip(&position).map(|(p, &i)| p[i]).collect();
+                cases.push(self.case(&choice, check)?);
+                advance(&mut position, &part.0);
+            }
         }
         self.reject_duplicate_ids(&cases)?;
         Ok(cases)
+    }
+
+    /// A part must pick at least one existing value of every axis.
+    fn check_part(&self, k: usize, part: &Part) -> Result<(), MatrixError> {
+        let fits = part.0.len() == self.axes.len()
+            && part.0.iter().zip(&self.axes).all(|(picks, axis)| {
+                !picks.is_empty() && picks.iter().all(|&i| i < axis.values.len())
+            });
+        match fits {
+            true => Ok(()),
+            false => Err(MatrixError(format!(
+                "matrix `{}`: part {} does not pick one or more existing values of each of its {} axes",
+                self.name,
+                k + 1,
+                self.axes.len()
+            ))),
+        }
+    }
+
+    /// The axes as `--list` shows them: `eos (3) x q (2) x res (4)`, or per
+    /// part, each named by the tokens of its single choices
+    /// (`walls (2) x ... + modern: res (3)`).
+    pub fn axes_summary(&self) -> String {
+        let part_summary = |part: &Part| {
+            let varying: Vec<String> = self
+                .axes
+                .iter()
+                .zip(&part.0)
+                .filter(|(_, picks)| picks.len() > 1)
+                .map(|(a, picks)| format!("{} ({})", a.name, picks.len()))
+                .collect();
+            let named: Vec<String> = self
+                .axes
+                .iter()
+                .zip(&part.0)
+                .filter(|(a, picks)| picks.len() == 1 && a.values.len() > 1)
+                .map(|(a, picks)| a.token(picks[0]))
+                .filter(|t| !t.is_empty())
+                .collect();
+            let varying = varying.join(" x ");
+            match named.is_empty() {
+                true => varying,
+                false => format!("{}: {varying}", named.join("_")),
+            }
+        };
+        if self.parts.is_empty() {
+            let all: Vec<String> = self
+                .axes
+                .iter()
+                .map(|a| format!("{} ({})", a.name, a.values.len()))
+                .collect();
+            return all.join(" x ");
+        }
+        self.parts
+            .iter()
+            .map(part_summary)
+            .collect::<Vec<_>>()
+            .join(" + ")
     }
 
     /// The case for one choice of axis values.
@@ -209,6 +318,7 @@ impl Matrix {
         let tokens: Vec<String> = self
             .varying_axes()
             .map(|(k, a)| a.token(choice[k]))
+            .filter(|t| !t.is_empty())
             .collect();
         let id = if tokens.is_empty() {
             "base".to_string()
@@ -243,14 +353,23 @@ impl Matrix {
     }
 }
 
-/// Steps a mixed-radix counter over the axes (last axis fastest).
-fn advance(choice: &mut [usize], axes: &[Axis]) {
-    for k in (0..axes.len()).rev() {
-        choice[k] += 1;
-        if choice[k] < axes[k].values.len() {
+impl Part {
+    /// The whole product of `axes` as one part (`None` when an axis has no
+    /// values: the matrix is then empty).
+    pub fn whole(axes: &[Axis]) -> Option<Part> {
+        let picks: Vec<Vec<usize>> = axes.iter().map(|a| (0..a.values.len()).collect()).collect();
+        picks.iter().all(|p| !p.is_empty()).then_some(Part(picks))
+    }
+}
+
+/// Steps a mixed-radix counter over lists of picks (last list fastest).
+fn advance(position: &mut [usize], picks: &[Vec<usize>]) {
+    for k in (0..picks.len()).rev() {
+        position[k] += 1;
+        if position[k] < picks[k].len() {
             return;
         }
-        choice[k] = 0;
+        position[k] = 0;
     }
 }
 
@@ -261,7 +380,7 @@ pub fn reduced_c0() -> f64 {
 }
 
 /// The names of the built-in matrices, in `--list` order.
-pub const BUILT_IN: [&str; 3] = ["paper", "paper-d38", "quick"];
+pub const BUILT_IN: [&str; 4] = ["paper", "paper-d38", "quick", "open-questions"];
 
 /// A built-in matrix by name.
 pub fn built_in(name: &str) -> Option<Matrix> {
@@ -269,6 +388,7 @@ pub fn built_in(name: &str) -> Option<Matrix> {
         "paper" => Some(paper(0.018, 0.488, None)),
         "paper-d38" => Some(paper(0.038, 0.55, Some("spheric-d38"))),
         "quick" => Some(quick()),
+        "open-questions" => Some(open_questions()),
         _ => None,
     }
 }
@@ -302,18 +422,33 @@ fn paper(depth: f64, t_end: f64, reference: Option<&str>) -> Matrix {
         description: format!(
             "the paper's Tables 2 x 3 (144 cases), {title}, c0 1484 m/s, end {t_end} s; {ref_note}"
         ),
-        fixed: fixed_params(depth, 1484.0, t_end),
+        fixed: paper_fixed(depth, t_end),
         axes,
         reference: reference.map(str::to_string),
         shift: Some(0.043),
+        parts: Vec::new(),
     }
+}
+
+/// The Courant number of the paper's matrices: the paper runs LS-DYNA with
+/// C_CFL near 1 (SPEC section 2); 0.9 keeps a margin for the first-order
+/// scheme. Checked stable at res 4 with the physical c0 (q = (0.1, 0), wall
+/// scale 2, dynamic h, to 0.1 s); at 0.3, the solver's default, the
+/// physical-c0 cases take three times as many steps.
+const PAPER_CFL: f64 = 0.9;
+
+/// The fixed parameters of the paper's matrices: its c0 and Courant number.
+fn paper_fixed(depth: f64, t_end: f64) -> Params {
+    let mut fixed = fixed_params(depth, 1484.0, t_end);
+    fixed.insert("cfl".into(), Value::from(PAPER_CFL));
+    fixed
 }
 
 /// The demo's matrix: the six EOS x viscosity cases at the two coarsest
 /// resolutions with the reduced c0, against the shipped d = 38 mm profiles.
 /// About a minute on 2 cores (measured; see the README).
 fn quick() -> Matrix {
-    let c0 = (reduced_c0() * 10.0).round() / 10.0;
+    let c0 = reduced_c0_rounded();
     let mut fixed = fixed_params(0.038, c0, 0.55);
     fixed.insert("wall_scale".into(), Value::from(1.0));
     fixed.insert("h".into(), Value::from("static"));
@@ -331,6 +466,79 @@ fn quick() -> Matrix {
         ],
         reference: Some("spheric-d38".to_string()),
         shift: Some(0.043),
+        parts: Vec::new(),
+    }
+}
+
+/// The reduced speed of sound of the built-in matrices: 10 sqrt(g H)
+/// rounded to 0.1 m/s (12.1 m/s), m/s.
+fn reduced_c0_rounded() -> f64 {
+    (reduced_c0() * 10.0).round() / 10.0
+}
+
+/// The paper's open questions (issue 6) at depth 0.038 m against the
+/// shipped experiment, shift 0.043 s as `paper-d38`, end 0.55 s:
+///
+/// - the paper's model (Morris EOS, Eq. (12), which is the same relation
+///   for both speeds of sound and adds no background pressure; first-order
+///   integration) with walls (penalty, dbc) x viscosity ((0.1, 0), (1, 1)
+///   and the smaller q1 = 0.03, 0.01) x res (4, 6, 10) x c0 (physical
+///   1484 m/s, reduced 12.1 m/s): 48 cases;
+/// - the `modern` preset (its own walls, viscosity and c0) at res 4, 6, 10:
+///   3 cases, `modern_res4` ...
+///
+/// Ids: `penalty_q0.1-0_res4_c1484`, `dbc_q0.01-0_res10_c12.1`, `modern_res6`.
+fn open_questions() -> Matrix {
+    let c0 = reduced_c0_rounded();
+    let model = Axis {
+        name: "model".to_string(),
+        prefix: String::new(),
+        labels: Some(vec![String::new(), "modern".to_string()]),
+        values: vec![
+            Params::from_iter([
+                ("eos".to_string(), Value::from("morris")),
+                ("integrator".to_string(), Value::from("symplectic-euler")),
+            ]),
+            Params::from_iter([("preset".to_string(), Value::from("modern"))]),
+        ],
+    };
+    let walls = Axis::scalar("walls", "", vec!["penalty".into(), "dbc".into()]);
+    let mut viscosity = viscosity_axis();
+    viscosity
+        .values
+        .extend([q_pair(0.03, 0.0), q_pair(0.01, 0.0)]);
+    let axes = vec![
+        model,
+        walls.with_empty_value(),
+        viscosity.with_empty_value(),
+        Axis::scalar("res", "res", json_list(&[4, 6, 10])),
+        Axis::scalar("c0", "c", json_list(&[1484.0, c0])).with_empty_value(),
+    ];
+    // Indices into the axes above: the paper's model on every value but the
+    // empty ones; the preset with the empty value of walls, q and c0.
+    let paper_model = Part(vec![
+        vec![0],
+        vec![0, 1],
+        vec![0, 1, 2, 3],
+        vec![0, 1, 2],
+        vec![0, 1],
+    ]);
+    let modern = Part(vec![vec![1], vec![2], vec![4], vec![0, 1, 2], vec![2]]);
+    Matrix {
+        name: "open-questions".to_string(),
+        description: format!(
+            "issue 6: walls (penalty, dbc) x q (0.1-0, 1-1, 0.03-0, 0.01-0) x res (4, 6, 10) \
+             x c0 (1484, {c0} m/s), Morris EOS, first order; plus the modern preset at res \
+             4, 6, 10; depth 0.038 m, end 0.55 s, reference spheric-d38"
+        ),
+        fixed: Params::from_iter([
+            ("depth".to_string(), Value::from(0.038)),
+            ("t_end".to_string(), Value::from(0.55)),
+        ]),
+        axes,
+        reference: Some("spheric-d38".to_string()),
+        shift: Some(0.043),
+        parts: vec![paper_model, modern],
     }
 }
 
@@ -352,15 +560,17 @@ fn eos_axis() -> Axis {
 
 /// Table 2's artificial-viscosity pairs (q1, q2) = (0.1, 0) and (1, 1).
 fn viscosity_axis() -> Axis {
-    let pair = |q1: f64, q2: f64| {
-        Params::from_iter([("q1".to_string(), q1.into()), ("q2".to_string(), q2.into())])
-    };
     Axis {
         name: "q".to_string(),
         prefix: "q".to_string(),
         labels: None,
-        values: vec![pair(0.1, 0.0), pair(1.0, 1.0)],
+        values: vec![q_pair(0.1, 0.0), q_pair(1.0, 1.0)],
     }
+}
+
+/// One value of the viscosity axis: (q1, q2) of Eq. (13).
+fn q_pair(q1: f64, q2: f64) -> Params {
+    Params::from_iter([("q1".to_string(), q1.into()), ("q2".to_string(), q2.into())])
 }
 
 /// Table 3's static and dynamic smoothing length.
@@ -488,6 +698,7 @@ fn from_parts(
         axes,
         reference: file.reference,
         shift: file.shift,
+        parts: Vec::new(),
     };
     reject_repeated_axes(&matrix)
         .map_err(|msg| MatrixError(format!("{}: {msg}", path.display())))?;
@@ -630,6 +841,98 @@ mod tests {
         assert_eq!(ids[0], "gruneisen_q0.1-0_res4");
         // 10 sqrt(9.81 * 0.15) = 12.128 m/s, rounded to 0.1 m/s.
         assert_eq!(quick.fixed["c0"], 12.1);
+    }
+
+    #[test]
+    fn open_questions_is_48_paper_model_cases_plus_3_modern_ones() {
+        let m = built_in("open-questions").unwrap();
+        let cases = m.cases(any_case).unwrap();
+        // 2 walls x 4 viscosity pairs x 3 resolutions x 2 c0 = 48, + 3 presets.
+        assert_eq!((cases.len(), m.len()), (51, 51));
+        let ids: Vec<&str> = cases.iter().map(|c| c.id.as_str()).collect();
+        assert_eq!(ids[0], "penalty_q0.1-0_res4_c1484");
+        assert!(ids.contains(&"dbc_q0.01-0_res10_c12.1"));
+        assert_eq!(ids[48..], ["modern_res4", "modern_res6", "modern_res10"]);
+        let paper = &cases[0].params;
+        assert_eq!(
+            (
+                &paper["eos"],
+                &paper["walls"],
+                &paper["c0"],
+                &paper["depth"]
+            ),
+            (
+                &Value::from("morris"),
+                &Value::from("penalty"),
+                &Value::from(1484.0),
+                &Value::from(0.038)
+            )
+        );
+        // The preset's case gives only the preset, the resolution and the
+        // fixed keys: keys beside a preset would override it.
+        let modern: Vec<&str> = cases[49].params.keys().map(String::as_str).collect();
+        assert_eq!(modern, ["depth", "preset", "res", "t_end"]);
+        assert_eq!(
+            m.axes_summary(),
+            "walls (2) x q (4) x res (3) x c0 (2) + modern: res (3)"
+        );
+    }
+
+    #[test]
+    fn the_empty_value_gives_no_token_and_sets_nothing() {
+        let axis = Axis::scalar("delta", "delta", json_list(&[0.1])).with_empty_value();
+        assert_eq!(
+            (axis.token(0), axis.token(1)),
+            ("delta0.1".to_string(), String::new())
+        );
+        assert!(axis.values[1].is_empty());
+    }
+
+    #[test]
+    fn a_part_that_does_not_fit_the_axes_is_rejected() {
+        let mut m = built_in("quick").unwrap();
+        m.parts = vec![Part(vec![vec![0], vec![5], vec![0]])];
+        let err = m.cases(any_case).unwrap_err();
+        assert!(err.0.contains("part 1 does not pick"), "{err}");
+    }
+
+    /// New keys vary like any other: no code knows `kernel` or `shepard`.
+    #[test]
+    fn a_toml_matrix_varies_the_new_solver_keys() {
+        let text = r#"
+[fixed]
+depth = 0.038
+
+[[axis]]
+name = "kernel"
+values = ["cubic-spline", "wendland-c2"]
+
+[[axis]]
+name = "density_diffusion"
+values = ["none", "molteni", "fourtakas"]
+
+[[axis]]
+name = "delta"
+prefix = "delta"
+values = [0.1, 0.05]
+
+[[axis]]
+name = "shepard"
+prefix = "shepard"
+values = [0, 30]
+
+[[axis]]
+name = "walls"
+values = ["penalty", "dbc"]
+"#;
+        let m = from_toml_str(text, Path::new("new.toml"), any_case).unwrap();
+        let cases = m.cases(any_case).unwrap();
+        assert_eq!(cases.len(), 2 * 3 * 2 * 2 * 2);
+        assert_eq!(cases[0].id, "cubic-spline_none_delta0.1_shepard0_penalty");
+        assert_eq!(
+            cases.last().unwrap().id,
+            "wendland-c2_fourtakas_delta0.05_shepard30_dbc"
+        );
     }
 
     #[test]

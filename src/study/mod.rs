@@ -119,13 +119,8 @@ pub fn list_matrices() -> anyhow::Result<String> {
     let mut text = String::new();
     for name in matrix::BUILT_IN {
         let m = matrix::built_in(name).expect("BUILT_IN names built-in matrices");
-        let axes: Vec<String> = m
-            .axes
-            .iter()
-            .map(|a| format!("{} ({})", a.name, a.values.len()))
-            .collect();
-        writeln!(text, "{name:<10} {:>4} cases  {}", m.len(), m.description)?;
-        writeln!(text, "{:<10}             axes: {}", "", axes.join(" x "))?;
+        writeln!(text, "{name:<14} {:>4} cases  {}", m.len(), m.description)?;
+        writeln!(text, "{:<14}             axes: {}", "", m.axes_summary())?;
     }
     writeln!(
         text,

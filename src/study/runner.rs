@@ -401,6 +401,7 @@ mod tests {
             )],
             reference: None,
             shift: None,
+            parts: Vec::new(),
         };
         m.cases(|_| Ok(())).unwrap()
     }
