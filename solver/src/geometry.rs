@@ -149,6 +149,114 @@ impl Geometry {
     }
 }
 
+impl Geometry {
+    /// The same geometry with a gate plate `thickness` thick whose upstream
+    /// face stays at the gate line (so the tank keeps its water): the plate
+    /// occupies [x, x + thickness], the water blocks that started at the
+    /// gate line start at its downstream face, and `gate.x` becomes the
+    /// plate's centre. Dynamic boundary particles need room for their
+    /// layers; without a gate the geometry is returned unchanged.
+    pub fn with_gate_plate(&self, thickness: f64) -> Geometry {
+        let mut g = self.clone();
+        if let Some(gate) = &mut g.gate {
+            let face = gate.x - 0.5 * gate.thickness;
+            for b in g.blocks.iter_mut().filter(|b| (b.x0 - face).abs() < 1e-12) {
+                b.x0 = face + thickness;
+            }
+            gate.x = face + 0.5 * thickness;
+            gate.thickness = thickness;
+        }
+        g
+    }
+
+    /// Positions of `layers` rows of wall particles behind every fixed wall,
+    /// on lines (k + 1/2) d0 outside it (k = 0..layers, "outside" = away from
+    /// the domain's centre), spaced d0 along it from d0/2 past its first end
+    /// and extended by `layers` particles beyond both ends so that corners
+    /// are filled; a particle closer than d0/2 to one of an earlier wall is
+    /// left out (the corners are shared). Walls in the order of `walls`.
+    pub fn wall_particles(&self, d0: f64, layers: usize) -> Vec<[f64; 2]> {
+        let [x0, x1, y0, y1] = self.domain;
+        let centre = [0.5 * (x0 + x1), 0.5 * (y0 + y1)];
+        let mut points: Vec<[f64; 2]> = Vec::new();
+        for w in &self.walls {
+            let earlier = points.len();
+            for p in wall_layers(w, centre, d0, layers) {
+                let taken = points[..earlier]
+                    .iter()
+                    .any(|q| (q[0] - p[0]).powi(2) + (q[1] - p[1]).powi(2) < 0.25 * d0 * d0);
+                if !taken {
+                    points.push(p);
+                }
+            }
+        }
+        points
+    }
+
+    /// Positions of the gate plate's particles at t = 0: columns d0 apart
+    /// across its thickness (d0/2 from each face), rows d0 apart from d0/2
+    /// above its lower edge to its upper edge. Empty without a gate.
+    pub fn gate_particles(&self, d0: f64) -> Vec<[f64; 2]> {
+        let Some(g) = self.gate else {
+            return Vec::new();
+        };
+        let face = g.x - 0.5 * g.thickness;
+        let columns = lattice_count(g.thickness, d0);
+        let rows = lattice_count(g.y_top - g.y_bottom_at_t0, d0);
+        (0..rows)
+            .flat_map(|j| {
+                (0..columns).map(move |i| {
+                    [
+                        face + (i as f64 + 0.5) * d0,
+                        g.y_bottom_at_t0 + (j as f64 + 0.5) * d0,
+                    ]
+                })
+            })
+            .collect()
+    }
+
+    /// Depth of a point below the water surface at rest that its wall
+    /// particle faces, m (0 above it): the surface of the block nearest in
+    /// x (a block covering x is at distance 0; on a tie, the higher one).
+    /// Wall particles start with the density of this hydrostatic pressure.
+    pub fn depth_at_rest(&self, p: [f64; 2]) -> f64 {
+        let distance = |b: &WaterBlock| (b.x0 - p[0]).max(p[0] - b.x1).max(0.0);
+        let nearest = self.blocks.iter().min_by(|a, b| {
+            distance(a)
+                .total_cmp(&distance(b))
+                .then(b.y1.total_cmp(&a.y1))
+        });
+        nearest.map_or(0.0, |b| (b.y1 - p[1]).max(0.0))
+    }
+}
+
+/// The layers of wall particles behind one wall line (see
+/// [`Geometry::wall_particles`]).
+fn wall_layers(w: &WallLine, centre: [f64; 2], d0: f64, layers: usize) -> Vec<[f64; 2]> {
+    let (ex, ey) = (w.b[0] - w.a[0], w.b[1] - w.a[1]);
+    let length = ex.hypot(ey);
+    let t = [ex / length, ey / length];
+    // The normal pointing away from the domain's centre.
+    let mut n = [-t[1], t[0]];
+    if (centre[0] - w.a[0]) * n[0] + (centre[1] - w.a[1]) * n[1] > 0.0 {
+        n = [-n[0], -n[1]];
+    }
+    let along = lattice_count(length, d0) as i64;
+    let extra = layers as i64;
+    let mut out = Vec::new();
+    for k in 0..layers {
+        let off = (k as f64 + 0.5) * d0;
+        for i in -extra..along + extra {
+            let s = (i as f64 + 0.5) * d0;
+            out.push([
+                w.a[0] + s * t[0] + off * n[0],
+                w.a[1] + s * t[1] + off * n[1],
+            ]);
+        }
+    }
+    out
+}
+
 /// Bed, left wall and end wall of a box `length` long and `height` high.
 fn box_walls(length: f64, height: f64) -> Vec<WallLine> {
     vec![
@@ -202,6 +310,78 @@ mod tests {
                 "{p:?} touches the gate"
             );
         }
+    }
+
+    /// A 0.1 x 0.3 box (d0 = 0.01, 3 layers): each bed row holds the 10
+    /// lattice points under the water plus 3 beyond each end (the corners),
+    /// 16; every particle is outside the box and within 3 d0 of it; no two
+    /// are closer than d0/2.
+    #[test]
+    fn wall_particles_frame_the_box() {
+        let g = Geometry::closed_box(0.1, 0.05, 0.3);
+        let d0 = 0.01;
+        let points = g.wall_particles(d0, 3);
+        let bed = points
+            .iter()
+            .filter(|p| (p[1] + 0.005).abs() < 1e-12)
+            .count();
+        assert_eq!(bed, 16);
+        for p in &points {
+            let inside = p[0] > 0.0 && p[0] < 0.1 && p[1] > 0.0 && p[1] < 0.3;
+            assert!(!inside, "{p:?} inside the box");
+            assert!(p[0] > -0.03 && p[0] < 0.13 && p[1] > -0.03 && p[1] < 0.33);
+        }
+        for (k, p) in points.iter().enumerate() {
+            for q in &points[..k] {
+                assert!((p[0] - q[0]).hypot(p[1] - q[1]) >= 0.5 * d0 - 1e-12);
+            }
+        }
+        // The lattice below the water's left half is covered to 3 layers.
+        for k in 0..3 {
+            let y = -(k as f64 + 0.5) * d0;
+            assert!(
+                points
+                    .iter()
+                    .any(|p| (p[0] - 0.005).abs() < 1e-12 && (p[1] - y).abs() < 1e-12)
+            );
+        }
+    }
+
+    /// A 3 d0 gate plate at res 4 of d = 38 mm (d0 = 9.5 mm): the channel
+    /// starts at 0.38 + 0.0285 = 0.4085 m, the tank is unchanged, the plate
+    /// has 3 columns and 0.3 / 0.0095 = 31.6 -> 31 rows, its centre column
+    /// at the plate centre 0.39425 m.
+    #[test]
+    fn gate_plate_makes_room_downstream() {
+        let d0 = 0.0095;
+        let g = Geometry::dam_break(0.038).with_gate_plate(3.0 * d0);
+        assert_eq!(g.blocks[0].x1, TANK_LENGTH);
+        assert!((g.blocks[1].x0 - 0.4085).abs() < 1e-12);
+        let gate = g.gate.unwrap();
+        assert!((gate.x - 0.39425).abs() < 1e-12 && gate.thickness == 3.0 * d0);
+        let plate = g.gate_particles(d0);
+        assert_eq!(plate.len(), 3 * 31);
+        assert!(plate.iter().any(|p| (p[0] - gate.x).abs() < 1e-12));
+        let fluid = g.lattice(d0);
+        let min_gap = fluid
+            .iter()
+            .flat_map(|f| plate.iter().map(move |q| (f[0] - q[0]).hypot(f[1] - q[1])))
+            .fold(f64::INFINITY, f64::min);
+        assert!(
+            (min_gap - d0).abs() < 1e-9,
+            "closest fluid to the plate: {min_gap}"
+        );
+    }
+
+    /// Bed under the tank: depth 0.15 - y; left wall: tank; end wall:
+    /// channel; above the water: 0.
+    #[test]
+    fn depth_at_rest_follows_the_nearest_block() {
+        let g = Geometry::dam_break(0.038);
+        assert!((g.depth_at_rest([0.1, -0.002]) - 0.152).abs() < 1e-12);
+        assert!((g.depth_at_rest([-0.003, 0.05]) - 0.1).abs() < 1e-12);
+        assert!((g.depth_at_rest([2.003, 0.01]) - 0.028).abs() < 1e-12);
+        assert_eq!(g.depth_at_rest([2.003, 0.2]), 0.0);
     }
 
     #[test]

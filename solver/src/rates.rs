@@ -18,6 +18,7 @@
 
 use rayon::prelude::*;
 
+use crate::diffusion::{DensityDiffusion, NoDiffusion};
 use crate::kernel::Kernel;
 use crate::neighbours::{BLOCK, NeighbourList};
 use crate::viscosity::monaghan_viscosity;
@@ -53,6 +54,9 @@ pub struct PairData {
     pub gamma: f64,
     /// See `alpha`.
     pub delta: f64,
+    /// True for a fluid particle, false for a wall or gate particle
+    /// (dynamic boundary particles).
+    pub fluid: bool,
 }
 
 /// How the pressure term of Eq. (15) splits into per-particle factors, so
@@ -102,9 +106,16 @@ pub trait PairInteraction: Sync {
     fn add(&self, me: &PairData, o: &PairData, pair: &Pair, sum: &mut Self::Sum);
 }
 
-/// Continuity, Eq. (1), and the velocity divergence of Eq. (17).
+/// Continuity, Eq. (1), the velocity divergence of Eq. (17) and the
+/// density diffusion `D` (delta-SPH, [`crate::diffusion`]; [`NoDiffusion`]
+/// for Eq. (1) alone). A wall particle's sums run over its fluid
+/// neighbours only (DBC: its density follows the fluid, Crespo et al.
+/// 2007); the diffusion acts between fluid particles only.
 #[derive(Debug, Clone, Copy, Default)]
-pub struct Continuity;
+pub struct Continuity<D = NoDiffusion> {
+    /// The density-diffusion model.
+    pub diffusion: D,
+}
 
 /// The sums of [`Continuity`] for one particle.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
@@ -113,15 +124,23 @@ pub struct DivergenceSums {
     pub vol_div: f64,
     /// sum_j m_j v_ij . grad_i W_ij, kg/(m^2 s) (times -1/rho_i: div v_i of Eq. (17)).
     pub mass_div: f64,
+    /// The density-diffusion part of drho_i/dt, kg/(m^3 s).
+    pub diffusion: f64,
 }
 
-impl PairInteraction for Continuity {
+impl<D: DensityDiffusion> PairInteraction for Continuity<D> {
     type Sum = DivergenceSums;
     #[inline(always)]
     fn add(&self, me: &PairData, o: &PairData, pair: &Pair, s: &mut DivergenceSums) {
+        if !(me.fluid || o.fluid) {
+            return;
+        }
         let v_grad = ((me.vx - o.vx) * pair.dx + (me.vy - o.vy) * pair.dy) * pair.f;
         s.vol_div += o.vol * v_grad;
         s.mass_div += o.m * v_grad;
+        if me.fluid && o.fluid {
+            s.diffusion += self.diffusion.rate(me, o, pair);
+        }
     }
 }
 
@@ -149,6 +168,10 @@ impl PairInteraction for Momentum {
     type Sum = ForceSums;
     #[inline(always)]
     fn add(&self, me: &PairData, o: &PairData, pair: &Pair, s: &mut ForceSums) {
+        // Wall particles are never accelerated: skip their sums.
+        if !me.fluid {
+            return;
+        }
         let Pair { dx, dy, r2, h, f } = *pair;
         let vr = (me.vx - o.vx) * dx + (me.vy - o.vy) * dy;
         let pi = monaghan_viscosity(

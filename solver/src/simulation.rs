@@ -5,22 +5,42 @@ use std::time::Instant;
 
 use rayon::prelude::*;
 
-use crate::config::{CaseConfig, MomentumForm, WallKind};
+use crate::config::{CaseConfig, DiffusionKind, KernelKind, MomentumForm, WallKind};
 use crate::constants::{GRAVITY, H0_OVER_D0, RHO0};
 use crate::counters::{Counters, lap};
+use crate::diffusion::{DensityDiffusion, Fourtakas, Molteni, NoDiffusion};
 use crate::eos::{self, EquationOfState};
 use crate::error::SolverError;
 use crate::geometry::Geometry;
 use crate::integrator::{self, Integrator};
-use crate::kernel::{CubicSpline, Kernel};
+use crate::kernel::{CubicSpline, Kernel, WendlandC2};
 use crate::neighbours::{CellGrid, NeighbourList};
 use crate::particles::{Particles, kind};
 use crate::rates::{
     Continuity, DivergenceSums, ForceSums, Momentum, PairCache, PairData, PressureSplit, pair_sums,
 };
+use crate::shepard::{Shepard, ShepardSums, shepard_density};
 use crate::smoothing::SmoothingLength;
 use crate::timestep::{courant_step, fit_to_target, force_step};
-use crate::walls::{PenaltyContact, WallModel};
+use crate::walls::{DynamicBoundary, PenaltyContact, WallModel, wall_layers_for};
+
+/// Runs `$body` with `$k` bound to the kernel value of `$kind`: the one
+/// place where the kernel choice becomes a type, so that every pair loop
+/// is monomorphised per kernel (a match per pass, never per pair).
+macro_rules! with_kernel {
+    ($kind:expr, $k:ident => $body:expr) => {
+        match $kind {
+            KernelKind::CubicSpline => {
+                let $k = CubicSpline;
+                $body
+            }
+            KernelKind::WendlandC2 => {
+                let $k = WendlandC2;
+                $body
+            }
+        }
+    };
+}
 
 /// Skin of the neighbour list over the pair support 2 h0: list candidates
 /// reach 10 % beyond the support (about 24 candidates per particle for 19
@@ -48,7 +68,14 @@ pub struct Simulation {
     cfl: f64,
     density_bound: f64,
     domain: [f64; 4],
-    kernel: CubicSpline,
+    kernel: KernelKind,
+    /// The density diffusion of the continuity pass.
+    diffusion: DiffusionKind,
+    /// delta c0 of the density diffusion, m/s.
+    delta_c0: f64,
+    /// Shepard filter every this many steps (0 = off).
+    shepard_every: u32,
+    shepard: Vec<ShepardSums>,
     eos: Box<dyn EquationOfState>,
     walls: Box<dyn WallModel>,
     integrator: Box<dyn Integrator>,
@@ -87,6 +114,25 @@ impl Simulation {
         let d0 = case.d0();
         let h0 = H0_OVER_D0 * d0;
         let eos = eos::from_case(case);
+        let smoothing = SmoothingLength::new(case.h, case.h_factor, h0);
+        let support = with_kernel!(case.kernel, k => k.support_factor());
+        let layers = wall_layers_for(support, smoothing.h_max(), d0);
+        // DBC walls need room for the gate's layers (see `with_gate_plate`).
+        let geometry = match case.walls {
+            WallKind::Penalty => geometry.clone(),
+            WallKind::Dbc => geometry.with_gate_plate(layers as f64 * d0),
+        };
+        // Every particle starts at the density whose pressure is hydrostatic
+        // at its depth, with the mass of its lattice cell.
+        let mut particles = Particles::default();
+        let add = |particles: &mut Particles, which: u8, p: [f64; 2], depth: f64| {
+            let rho = eos.density_for_pressure(RHO0 * GRAVITY * depth);
+            particles.push(which, p, rho, h0, rho * d0 * d0);
+        };
+        for p in geometry.lattice(d0) {
+            let depth = geometry.surface_above(p[0], p[1]) - p[1];
+            add(&mut particles, kind::FLUID, p, depth);
+        }
         let walls: Box<dyn WallModel> = match case.walls {
             WallKind::Penalty => Box::new(PenaltyContact::new(
                 geometry.walls.clone(),
@@ -97,27 +143,37 @@ impl Simulation {
                 case.wall_scale,
             )),
             WallKind::Dbc => {
-                return Err(SolverError::Unsupported(
-                    "walls = dbc (dynamic boundary particles) is not yet available (issue 6); use walls = penalty".into(),
-                ));
+                for p in geometry.wall_particles(d0, layers) {
+                    add(&mut particles, kind::WALL, p, geometry.depth_at_rest(p));
+                }
+                let first_gate_id = particles.len() as u32;
+                let gate = geometry.gate_particles(d0);
+                for &p in &gate {
+                    add(&mut particles, kind::GATE, p, geometry.depth_at_rest(p));
+                }
+                let model = DynamicBoundary::new(
+                    geometry.walls.clone(),
+                    geometry.gate,
+                    first_gate_id,
+                    gate,
+                );
+                model.prescribe(0.0, &mut particles);
+                Box::new(model)
             }
         };
-        let mut particles = Particles::default();
-        for p in geometry.lattice(d0) {
-            let depth = geometry.surface_above(p[0], p[1]) - p[1];
-            let rho = eos.density_for_pressure(RHO0 * GRAVITY * depth);
-            particles.push(kind::FLUID, p, rho, h0, rho * d0 * d0);
-        }
         let n = particles.len();
-        let smoothing = SmoothingLength::new(case.h, case.h_factor, h0);
-        let skin = SKIN_OVER_SUPPORT * CubicSpline.support_factor() * h0;
+        let skin = SKIN_OVER_SUPPORT * support * h0;
         Ok(Simulation {
             d0,
             h0,
             cfl: case.cfl,
             density_bound: case.density_bound,
             domain: geometry.domain,
-            kernel: CubicSpline,
+            kernel: case.kernel,
+            diffusion: case.density_diffusion,
+            delta_c0: case.delta * eos.sound_speed(RHO0),
+            shepard_every: case.shepard,
+            shepard: vec![ShepardSums::default(); if case.shepard > 0 { n } else { 0 }],
             eos,
             walls,
             integrator: integrator::from_kind(case.integrator),
@@ -134,7 +190,7 @@ impl Simulation {
             grid: CellGrid::default(),
             // Cells of the largest support h can ever reach plus the skin, so
             // that the list build finds every candidate whatever h is.
-            cell_size: CubicSpline.support_factor() * smoothing.h_max() + skin,
+            cell_size: support * smoothing.h_max() + skin,
             neighbours: NeighbourList::default(),
             skin,
             data: vec![PairData::default(); n],
@@ -201,6 +257,12 @@ impl Simulation {
     /// momentum pass (gravity before the first).
     pub fn step(&mut self, target: f64) -> Result<bool, SolverError> {
         self.update_neighbours();
+        if self.shepard_every > 0
+            && self.steps > 0
+            && self.steps.is_multiple_of(u64::from(self.shepard_every))
+        {
+            self.shepard_filter();
+        }
         let start = Instant::now();
         let (dt, lands) =
             fit_to_target(self.courant_step().min(self.force_step), target - self.time);
@@ -245,7 +307,7 @@ impl Simulation {
         if at_build.id != self.particles.id {
             return Err("the neighbour-list positions are not in the particles' cell order".into());
         }
-        let support = self.kernel.support_factor();
+        let support = self.support();
         self.neighbours
             .build(&self.grid, &at_build, support, self.skin);
         Ok(())
@@ -280,7 +342,7 @@ impl Simulation {
     /// the kernel-factor cache (positions changed since the last pass).
     pub(crate) fn update_neighbours(&mut self) {
         let now = Instant::now();
-        let support = self.kernel.support_factor();
+        let support = self.support();
         if self.neighbours.is_stale(&self.particles, support) {
             self.grid.rebuild(&mut self.particles, self.cell_size);
             self.neighbours
@@ -322,6 +384,7 @@ impl Simulation {
                     beta,
                     gamma,
                     delta,
+                    fluid: p.kind[i] == kind::FLUID,
                 };
             });
         lap(&mut self.counters.eos_s, now);
@@ -330,16 +393,32 @@ impl Simulation {
     /// The continuity pass at the current state: drho/dt by Eq. (1) and
     /// dh/dt by Eq. (17). Needs [`Simulation::update_neighbours`] since the last drift.
     pub(crate) fn continuity_rates(&mut self) {
+        match self.diffusion {
+            DiffusionKind::None => self.continuity_pass(NoDiffusion),
+            DiffusionKind::Molteni => self.continuity_pass(Molteni {
+                delta_c0: self.delta_c0,
+            }),
+            DiffusionKind::Fourtakas => self.continuity_pass(Fourtakas {
+                delta_c0: self.delta_c0,
+                hydrostatic_gradient: RHO0 * GRAVITY / self.eos.sound_speed(RHO0).powi(2),
+            }),
+        }
+    }
+
+    /// The continuity pass with the density diffusion `diffusion`
+    /// (monomorphised per kernel and per diffusion model).
+    fn continuity_pass<D: DensityDiffusion>(&mut self, diffusion: D) {
         self.pack(false);
         let now = Instant::now();
-        pair_sums(
-            &self.kernel,
+        let continuity = Continuity { diffusion };
+        with_kernel!(self.kernel, k => pair_sums(
+            &k,
             &self.neighbours,
             &self.data,
-            &Continuity,
+            &continuity,
             &mut self.divergence,
             &mut self.cache,
-        );
+        ));
         let (p, smoothing, sums) = (&self.particles, self.smoothing, &self.divergence);
         let r = &mut self.rates;
         (&mut r.drho[..], &mut r.dh[..])
@@ -347,11 +426,32 @@ impl Simulation {
             .enumerate()
             .with_min_len(1024)
             .for_each(|(i, (drho, dh))| {
-                *drho = p.rho[i] * sums[i].vol_div;
+                *drho = p.rho[i] * sums[i].vol_div + sums[i].diffusion;
                 *dh = smoothing.rate(p.h[i], -sums[i].mass_div / p.rho[i]);
             });
         lap(&mut self.counters.pair_loop_s, now);
         self.counters.evaluations += 1;
+    }
+
+    /// The zeroth-order Shepard filter on the fluid densities at the current
+    /// state (see [`crate::shepard`]); wall particles keep theirs.
+    fn shepard_filter(&mut self) {
+        self.pack(false);
+        let now = Instant::now();
+        let (list, data, cache) = (&self.neighbours, &self.data, &mut self.cache);
+        let (sums, rho) = (&mut self.shepard, &mut self.particles.rho);
+        with_kernel!(self.kernel, k => {
+            pair_sums(&k, list, data, &Shepard { kernel: k }, sums, cache);
+            rho.par_iter_mut()
+                .enumerate()
+                .with_min_len(1024)
+                .filter(|(i, _)| data[*i].fluid)
+                .for_each(|(i, rho)| {
+                    let w0 = k.value(0.0, data[i].h);
+                    *rho = shepard_density(&sums[i], data[i].m, data[i].vol, w0);
+                });
+        });
+        lap(&mut self.counters.pair_loop_s, now);
     }
 
     /// The momentum pass at the current state for time t: Eq. (15), the
@@ -359,14 +459,14 @@ impl Simulation {
     pub(crate) fn momentum_rates(&mut self, t: f64) {
         self.pack(true);
         let mut now = Instant::now();
-        pair_sums(
-            &self.kernel,
+        with_kernel!(self.kernel, k => pair_sums(
+            &k,
             &self.neighbours,
             &self.data,
             &self.momentum,
             &mut self.forces,
             &mut self.cache,
-        );
+        ));
         now = lap(&mut self.counters.pair_loop_s, now);
         let (p, walls, sums) = (&self.particles, self.walls.as_ref(), &self.forces);
         let r = &mut self.rates;
@@ -375,6 +475,11 @@ impl Simulation {
             .enumerate()
             .with_min_len(1024)
             .map(|(i, (ax, ay))| {
+                if p.kind[i] != kind::FLUID {
+                    // Wall particles are never integrated (DBC).
+                    (*ax, *ay) = (0.0, 0.0);
+                    return f64::INFINITY;
+                }
                 let wall = walls.acceleration(t, [p.x[i], p.y[i]], [p.vx[i], p.vy[i]]);
                 *ax = sums[i].ax + wall[0];
                 *ay = sums[i].ay + wall[1] - GRAVITY;
@@ -391,11 +496,17 @@ impl Simulation {
     pub(crate) fn kick_density(&mut self, dt: f64) {
         let start = Instant::now();
         let (p, r) = (&mut self.particles, &self.rates);
-        p.rho
-            .par_iter_mut()
-            .zip(&r.drho)
+        (&mut p.rho[..], &r.drho[..], &p.kind[..])
+            .into_par_iter()
             .with_min_len(4096)
-            .for_each(|(rho, drho)| *rho += dt * drho);
+            .for_each(|(rho, drho, &which)| {
+                *rho += dt * drho;
+                if which != kind::FLUID {
+                    // A wall particle below rho0 would pull the fluid in
+                    // (negative pressure): DualSPHysics clamps it so too.
+                    *rho = rho.max(RHO0);
+                }
+            });
         self.counters.integration_s += start.elapsed().as_secs_f64();
     }
 
@@ -409,10 +520,11 @@ impl Simulation {
         }
         let start = Instant::now();
         let (p, r, smoothing) = (&mut self.particles, &self.rates, self.smoothing);
-        p.h.par_iter_mut()
-            .zip(&r.dh)
+        (&mut p.h[..], &r.dh[..], &p.kind[..])
+            .into_par_iter()
             .with_min_len(4096)
-            .for_each(|(h, dh)| *h = smoothing.clamp(*h + dt * dh));
+            .filter(|(_, _, which)| **which == kind::FLUID)
+            .for_each(|(h, dh, _)| *h = smoothing.clamp(*h + dt * dh));
         self.cache.invalidate();
         self.counters.integration_s += start.elapsed().as_secs_f64();
     }
@@ -421,10 +533,17 @@ impl Simulation {
     pub(crate) fn kick_velocity(&mut self, dt: f64) {
         let start = Instant::now();
         let (p, r) = (&mut self.particles, &self.rates);
-        (&mut p.vx[..], &mut p.vy[..], &r.ax[..], &r.ay[..])
+        (
+            &mut p.vx[..],
+            &mut p.vy[..],
+            &r.ax[..],
+            &r.ay[..],
+            &p.kind[..],
+        )
             .into_par_iter()
             .with_min_len(4096)
-            .for_each(|(vx, vy, ax, ay)| {
+            .filter(|(.., which)| **which == kind::FLUID)
+            .for_each(|(vx, vy, ax, ay, _)| {
                 *vx += dt * ax;
                 *vy += dt * ay;
             });
@@ -475,7 +594,8 @@ impl Simulation {
                         format!("non-finite state (x, y, vx, vy, rho, h) = {state:?}"),
                     ));
                 }
-                if p.x[i] < x0 || p.x[i] > x1 || p.y[i] < y0 || p.y[i] > y1 {
+                let fluid = p.kind[i] == kind::FLUID;
+                if fluid && (p.x[i] < x0 || p.x[i] > x1 || p.y[i] < y0 || p.y[i] > y1) {
                     return Some((
                         i,
                         format!(
@@ -494,6 +614,9 @@ impl Simulation {
                         ),
                     ));
                 }
+                if !fluid {
+                    return None;
+                }
                 self.walls
                     .crossing(self.time, [p.x_prev[i], p.y_prev[i]], [p.x[i], p.y[i]])
                     .map(|why| (i, why))
@@ -507,6 +630,39 @@ impl Simulation {
                 particle: p.id[i],
                 cause,
             }),
+        }
+    }
+
+    /// Support radius over h of the case's kernel.
+    fn support(&self) -> f64 {
+        with_kernel!(self.kernel, k => k.support_factor())
+    }
+
+    /// The fluid pressure at `point`, Pa: the Shepard-normalised kernel
+    /// interpolation sum_j P_j W(x - x_j, h_j) V_j / sum_j W(x - x_j, h_j) V_j
+    /// over the fluid particles (V_j = m_j / rho_j), NaN where no fluid
+    /// particle reaches the point. Brute force over the particles (one call
+    /// per probe sample, far cheaper than a step).
+    pub fn probe_pressure(&self, point: [f64; 2]) -> f64 {
+        let p = &self.particles;
+        let (mut weighted, mut weights) = (0.0, 0.0);
+        with_kernel!(self.kernel, k => {
+            let support = k.support_factor();
+            for i in (0..p.len()).filter(|&i| p.kind[i] == kind::FLUID) {
+                let reach = support * p.h[i];
+                let (dx, dy) = (point[0] - p.x[i], point[1] - p.y[i]);
+                if dx.abs() >= reach || dy.abs() >= reach {
+                    continue;
+                }
+                let w = k.value(dx.hypot(dy), p.h[i]) * p.m[i] / p.rho[i];
+                weighted += w * self.eos.pressure(p.rho[i]);
+                weights += w;
+            }
+        });
+        if weights > 0.0 {
+            weighted / weights
+        } else {
+            f64::NAN
         }
     }
 

@@ -1,9 +1,12 @@
-//! Still water: a 0.15 m column at rest in a closed box stays at rest with a
-//! hydrostatic bottom pressure, inside the box, with its mass and particle
-//! count unchanged (SPEC "must show" 1).
+//! Still water: a 0.15 m column at rest in a closed box stays at rest,
+//! inside the box, with its mass and particle count unchanged and a
+//! hydrostatic load on the bed (SPEC "must show" 1; issue 6 for the DBC
+//! walls). One mechanism, [`still_water`], parameterised by the wall model
+//! and the integrator.
 
 use wetbed_solver::constants::{GRAVITY, RHO0};
-use wetbed_solver::{CaseConfig, EosKind, Geometry, IntegratorKind, Simulation};
+use wetbed_solver::particles::kind;
+use wetbed_solver::{CaseConfig, EosKind, Geometry, IntegratorKind, Simulation, WallKind};
 
 /// Column height H, m.
 const H: f64 = 0.15;
@@ -11,72 +14,65 @@ const H: f64 = 0.15;
 const WIDTH: f64 = 0.1;
 /// Box height, m.
 const HEIGHT: f64 = 0.3;
+/// rho0 g H, Pa: 1471.5.
+const HYDROSTATIC: f64 = RHO0 * GRAVITY * H;
+
+/// Means over 0.4..0.5 s of the pressures a gauge in the bed would read.
+struct BedPressures {
+    /// Mean pressure of the fluid particles of the bottom row (y < d0), Pa.
+    bottom_row: f64,
+    /// Shepard-interpolated fluid pressure at the bed's centre (0.05, 0), Pa.
+    probe: f64,
+    /// The bed's contact force per unit width (penalty walls), Pa.
+    contact_load: f64,
+}
 
 /// Runs the column for 0.5 s with d0 = H/30 and the reduced c0 = 10 sqrt(g H),
-/// checks rest, containment, mass and count, and returns the bottom pressure
-/// (mean over 0.4..0.5 s) with its samples.
-fn still_water(integrator: IntegratorKind) -> (f64, Vec<f64>) {
-    let d0 = H / std::env::var("NRES")
-        .map(|v| v.parse().unwrap())
-        .unwrap_or(30.0);
+/// checks rest (max speed below 0.05 sqrt(g H)), containment (every fluid
+/// particle inside the box), mass and count, and returns the bed pressures
+/// averaged over the last 0.1 s (two acoustic periods 4 H / c0 of the
+/// column: the weak viscosity q1 = 0.1 leaves the start-up oscillation of a
+/// few percent undamped at any instant).
+fn still_water(walls: WallKind, integrator: IntegratorKind) -> BedPressures {
+    let d0 = H / 30.0;
     let case = CaseConfig {
         eos: EosKind::Tait,
         c0: 10.0 * (GRAVITY * H).sqrt(),
+        walls,
         integrator,
         t_end: 0.5,
-        momentum: if std::env::var("SQ").is_ok() {
-            wetbed_solver::MomentumForm::SquaredDensity
-        } else {
-            wetbed_solver::MomentumForm::Paper
-        },
-        dp: Some(
-            H / std::env::var("NRES")
-                .map(|v| v.parse().unwrap())
-                .unwrap_or(30.0),
-        ),
+        dp: Some(d0),
         ..CaseConfig::default()
     };
-    let geometry = Geometry::closed_box(WIDTH, H, HEIGHT);
-    let mut sim = Simulation::new(&case, &geometry).unwrap();
+    let mut sim = Simulation::new(&case, &Geometry::closed_box(WIDTH, H, HEIGHT)).unwrap();
     let n0 = sim.particles().len();
     let mass0 = sim.total_mass();
-    // The bottom pressure is averaged over the last 0.1 s (two acoustic
-    // periods 4 H / c0 of the column): the weak viscosity q1 = 0.1 leaves
-    // the start-up oscillation of a few percent undamped at any instant.
     sim.advance_to(0.4).unwrap();
-    let mut samples = Vec::new();
-    let mut loads = Vec::new();
-    for k in 1..=20 {
+    let mut sums = [0.0; 3];
+    let samples = 20;
+    for k in 1..=samples {
         sim.advance_to(0.4 + 0.005 * k as f64).unwrap();
-        samples.push(bottom_pressure(&sim, d0));
-        loads.push(bed_load(&sim));
+        sums[0] += bottom_row_pressure(&sim);
+        sums[1] += sim.probe_pressure([0.5 * WIDTH, 0.0]);
+        sums[2] += contact_load(&sim);
     }
-    // The load the bed carries (what a pressure gauge in the bed reads) is
-    // hydrostatic: within 5 % of rho0 g H on average over the last 0.1 s.
-    let load = loads.iter().sum::<f64>() / loads.len() as f64;
-    let hydrostatic = RHO0 * GRAVITY * H;
-    eprintln!("{integrator:?}: bed load {load:.1} Pa, rho0 g H = {hydrostatic:.1} Pa");
-    assert!(
-        (load / hydrostatic - 1.0).abs() < 0.05,
-        "bed load {load:.1} Pa vs {hydrostatic:.1} Pa ({loads:.0?})"
-    );
+    let [bottom_row, probe, contact_load] = sums.map(|s| s / samples as f64);
     assert_eq!(sim.time(), 0.5);
-    let mean = samples.iter().sum::<f64>() / samples.len() as f64;
 
     let p = sim.particles();
     assert_eq!(p.len(), n0, "particle count changed");
     assert_eq!(sim.total_mass(), mass0, "mass changed");
-
-    let speed_max = (0..p.len())
-        .map(|i| p.vx[i].hypot(p.vy[i]))
+    let fluid: Vec<usize> = (0..p.len()).filter(|&i| p.kind[i] == kind::FLUID).collect();
+    let speed_max = fluid
+        .iter()
+        .map(|&i| p.vx[i].hypot(p.vy[i]))
         .fold(0.0, f64::max);
     let limit = 0.05 * (GRAVITY * H).sqrt();
     assert!(
         speed_max < limit,
         "max speed {speed_max} m/s >= {limit} m/s"
     );
-
-    for i in 0..p.len() {
+    for &i in &fluid {
         assert!(
             p.x[i] > 0.0 && p.x[i] < WIDTH && p.y[i] > 0.0 && p.y[i] < HEIGHT,
             "particle {} outside the box at ({}, {})",
@@ -85,18 +81,24 @@ fn still_water(integrator: IntegratorKind) -> (f64, Vec<f64>) {
             p.y[i]
         );
     }
-
-    (mean, samples)
+    eprintln!(
+        "{walls:?} {integrator:?}: bottom row {bottom_row:.1} Pa, bed probe {probe:.1} Pa, \
+         contact load {contact_load:.1} Pa, rho0 g H = {HYDROSTATIC:.1} Pa, max speed {speed_max:.4} m/s"
+    );
+    BedPressures {
+        bottom_row,
+        probe,
+        contact_load,
+    }
 }
 
 /// The bed's contact force per unit width, Pa: sum_i m_i a_wall,y / WIDTH
-/// over the particles touching the bed (y < d0; the side walls push
-/// horizontally).
-fn bed_load(sim: &Simulation) -> f64 {
+/// over the fluid particles touching the bed (y < d0; the side walls push
+/// horizontally). Zero for DBC walls, which act through the pair loop.
+fn contact_load(sim: &Simulation) -> f64 {
     let p = sim.particles();
-    let d0 = sim.d0();
     (0..p.len())
-        .filter(|&i| p.y[i] < d0)
+        .filter(|&i| p.kind[i] == kind::FLUID && p.y[i] < sim.d0())
         .map(|i| {
             p.m[i]
                 * sim
@@ -107,45 +109,68 @@ fn bed_load(sim: &Simulation) -> f64 {
         / WIDTH
 }
 
-/// Mean pressure of the particles of the lowest layer (y < d0), Pa. Their
-/// hydrostatic value is rho0 g (H - d0/2), 1.7 % below rho0 g H at d0 = H/30.
-fn bottom_pressure(sim: &Simulation, d0: f64) -> f64 {
+/// Mean pressure of the fluid particles of the bottom row (y < d0), Pa.
+/// Their hydrostatic value is rho0 g (H - d0/2), 1.7 % below rho0 g H at
+/// d0 = H/30.
+fn bottom_row_pressure(sim: &Simulation) -> f64 {
     let p = sim.particles();
     let bottom: Vec<f64> = (0..p.len())
-        .filter(|&i| p.y[i] < d0)
+        .filter(|&i| p.kind[i] == kind::FLUID && p.y[i] < sim.d0())
         .map(|i| sim.pressure(i))
         .collect();
     assert!(
         bottom.len() >= 15,
-        "{} particles in the bottom layer",
+        "{} particles in the bottom row",
         bottom.len()
     );
     bottom.iter().sum::<f64>() / bottom.len() as f64
 }
 
+fn within_5_percent(what: &str, value: f64) {
+    assert!(
+        (value / HYDROSTATIC - 1.0).abs() < 0.05,
+        "{what} {value:.1} Pa vs rho0 g H = {HYDROSTATIC:.1} Pa"
+    );
+}
+
+/// Penalty walls: the load the bed carries (what a pressure gauge in the
+/// bed reads) is hydrostatic within 5 %.
 #[test]
-fn still_water_symplectic_euler() {
-    still_water(IntegratorKind::SymplecticEuler);
+fn still_water_penalty_symplectic_euler() {
+    let bed = still_water(WallKind::Penalty, IntegratorKind::SymplecticEuler);
+    within_5_percent("bed contact load", bed.contact_load);
 }
 
 #[test]
-fn still_water_leapfrog() {
-    still_water(IntegratorKind::Leapfrog);
+fn still_water_penalty_leapfrog() {
+    let bed = still_water(WallKind::Penalty, IntegratorKind::Leapfrog);
+    within_5_percent("bed contact load", bed.contact_load);
+}
+
+/// DBC walls give the bed kernel support: the bottom row's pressure and the
+/// interpolated pressure at the bed are hydrostatic within 5 %.
+#[test]
+fn still_water_dbc_symplectic_euler() {
+    let bed = still_water(WallKind::Dbc, IntegratorKind::SymplecticEuler);
+    within_5_percent("bottom-row pressure", bed.bottom_row);
+    within_5_percent("bed probe pressure", bed.probe);
+}
+
+#[test]
+fn still_water_dbc_leapfrog() {
+    let bed = still_water(WallKind::Dbc, IntegratorKind::Leapfrog);
+    within_5_percent("bottom-row pressure", bed.bottom_row);
+    within_5_percent("bed probe pressure", bed.probe);
 }
 
 /// The bottom pressure within 5 % of rho0 g H. Not met with the penalty
 /// walls: the lowest layer has no kernel support below it, the truncated
 /// (P_i + P_j) sum pushes it onto the bed, and it settles compressed; measured
 /// mean +25 % (1836 Pa vs 1471.5 Pa, oscillating 1540..2070 Pa) at d0 = H/30,
-/// and no better at H/60. Kept runnable (`--ignored`) until the DBC walls of
-/// issue 6 give the bed kernel support.
+/// and no better at H/60. The DBC walls meet it (`still_water_dbc_*`).
 #[test]
-#[ignore = "penalty walls overestimate the bottom-layer pressure by ~25 %; see the doc comment"]
-fn still_water_bottom_pressure_is_hydrostatic() {
-    let (mean, samples) = still_water(IntegratorKind::SymplecticEuler);
-    let hydrostatic = RHO0 * GRAVITY * H;
-    assert!(
-        (mean / hydrostatic - 1.0).abs() < 0.05,
-        "bottom pressure {mean:.1} Pa vs rho0 g H = {hydrostatic:.1} Pa (samples {samples:.0?})"
-    );
+#[ignore = "penalty walls overestimate the bottom-row pressure by ~25 %; see the doc comment"]
+fn still_water_penalty_bottom_pressure_is_hydrostatic() {
+    let bed = still_water(WallKind::Penalty, IntegratorKind::SymplecticEuler);
+    within_5_percent("bottom-row pressure", bed.bottom_row);
 }

@@ -1,12 +1,14 @@
 //! Wall models (SPEC section 4): one trait, one file per model.
 //!
 //! The first model is the paper's penalty node-to-surface contact
-//! ([`PenaltyContact`]); dynamic boundary particles (issue 6) will be a
-//! second implementation that adds wall particles to the pair loop and
-//! prescribes their motion instead of pushing fluid particles.
+//! ([`PenaltyContact`]); the second, dynamic boundary particles
+//! ([`DynamicBoundary`], Crespo et al. 2007), adds wall particles to the
+//! pair loop and prescribes their motion instead of pushing fluid particles.
 
+mod dbc;
 mod penalty;
 
+pub use dbc::{DynamicBoundary, wall_layers_for};
 pub use penalty::PenaltyContact;
 
 use crate::geometry::{Gate, WallLine};
@@ -34,4 +36,22 @@ pub trait WallModel: Send + Sync {
 
     /// The gate (run.json `gate`).
     fn gate(&self) -> Option<&Gate>;
+}
+
+/// Why a particle that moved from `from` to `to` in the step ending at time
+/// t went through the gate's plane `x` below its upper edge and above its
+/// lower edge, or `None`: both wall models catch a leak through the gate so.
+pub fn through_gate(g: &Gate, t: f64, from: [f64; 2], to: [f64; 2]) -> Option<String> {
+    let (s0, s1) = (from[0] - g.x, to[0] - g.x);
+    if s0 * s1 >= 0.0 || s0 == s1 {
+        return None;
+    }
+    // Height where the path crosses the plate's plane.
+    let y = from[1] + (to[1] - from[1]) * s0 / (s0 - s1);
+    (y > g.bottom(t) && y < g.y_top).then(|| {
+        format!(
+            "went through the gate at y = {y:.4} m (its lower edge is at {:.4} m)",
+            g.bottom(t)
+        )
+    })
 }

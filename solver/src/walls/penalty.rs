@@ -1,6 +1,6 @@
 //! The paper's wall model: penalty node-to-surface contact, frictionless.
 
-use super::WallModel;
+use super::{WallModel, through_gate};
 use crate::geometry::{Gate, WallLine};
 
 /// Penalty node-to-surface contact between the fluid particles (slave
@@ -109,19 +109,7 @@ impl WallModel for PenaltyContact {
     }
 
     fn crossing(&self, t: f64, from: [f64; 2], to: [f64; 2]) -> Option<String> {
-        let g = self.gate.as_ref()?;
-        let (s0, s1) = (from[0] - g.x, to[0] - g.x);
-        if s0 * s1 >= 0.0 || s0 == s1 {
-            return None;
-        }
-        // Height where the path crosses the plate's plane.
-        let y = from[1] + (to[1] - from[1]) * s0 / (s0 - s1);
-        (y > g.bottom(t) && y < g.y_top).then(|| {
-            format!(
-                "went through the gate at y = {y:.4} m (its lower edge is at {:.4} m)",
-                g.bottom(t)
-            )
-        })
+        through_gate(self.gate.as_ref()?, t, from, to)
     }
 
     fn fixed_walls(&self) -> &[WallLine] {
