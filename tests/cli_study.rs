@@ -31,9 +31,14 @@ fn dry_run(extra: &[&str]) -> Vec<String> {
     let mut args = vec!["study", "--matrix", "paper", "--dry-run"];
     args.extend_from_slice(extra);
     let output = wetbed(&args);
-    // Nothing but the ids: no progress, no summary.
-    assert_eq!(String::from_utf8_lossy(&output.stderr), "");
-    stdout_lines(&output)
+    // Nothing but the ids on stdout; the cost table goes to stderr.
+    let ids = stdout_lines(&output);
+    let costs = String::from_utf8_lossy(&output.stderr);
+    assert!(
+        costs.contains(&format!("\n{} cases, estimated CPU time ", ids.len())),
+        "{costs}"
+    );
+    ids
 }
 
 #[test]
@@ -53,6 +58,44 @@ fn the_paper_matrix_has_144_unique_ids_and_res_4_has_36() {
     let res4 = dry_run(&["--filter", "res=4"]);
     assert_eq!(res4.len(), 36);
     assert!(res4.iter().all(|id| id.contains("_res4_")));
+}
+
+/// 48 cases of the paper's model (walls x 4 viscosity pairs x 3
+/// resolutions x 2 c0) and the modern preset at 3 resolutions; the cost
+/// table on stderr has one line per case with its particles and steps
+/// (res 10 at d = 0.038 m: 8,160 particles; physical c0: 597,613 steps).
+#[test]
+fn open_questions_lists_51_cases_with_their_costs() {
+    let output = wetbed(&["study", "--matrix", "open-questions", "--dry-run"]);
+    let ids = stdout_lines(&output);
+    assert_eq!(ids.len(), 51);
+    for id in [
+        "penalty_q0.1-0_res4_c1484",
+        "dbc_q0.01-0_res10_c12.1",
+        "modern_res6",
+    ] {
+        assert!(ids.contains(&id.to_string()), "{id}");
+    }
+    let costs = String::from_utf8_lossy(&output.stderr);
+    let line = costs
+        .lines()
+        .find(|l| l.starts_with("penalty_q1-1_res10_c1484 "))
+        .unwrap_or_else(|| panic!("{costs}"));
+    let fields: Vec<&str> = line.split_whitespace().collect();
+    assert_eq!(fields[1..3], ["8160", "597613"], "{line}");
+    assert!(costs.contains("51 cases, estimated CPU time"), "{costs}");
+    let modern = wetbed(&[
+        "study",
+        "--matrix",
+        "open-questions",
+        "--filter",
+        "model=modern",
+        "--dry-run",
+    ]);
+    assert_eq!(
+        stdout_lines(&modern),
+        ["modern_res10", "modern_res4", "modern_res6"]
+    );
 }
 
 #[test]
@@ -116,7 +159,7 @@ fn a_bad_matrix_file_names_file_and_line() {
 #[test]
 fn list_names_the_built_in_matrices() {
     let text = stdout_lines(&wetbed(&["study", "--list"])).join("\n");
-    for name in ["paper ", "paper-d38", "quick"] {
+    for name in ["paper ", "paper-d38", "quick", "open-questions"] {
         assert!(text.contains(name), "{text}");
     }
     assert!(text.contains(" 144 cases"), "{text}");

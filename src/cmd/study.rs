@@ -12,6 +12,7 @@ use crate::study::{self, StudyRequest};
 #[command(after_help = "Examples:
   wetbed study --list
   wetbed study --matrix paper --filter res=4 --dry-run
+  wetbed study --matrix open-questions --filter c0=1484 --dry-run   # what the physical c0 costs
   wetbed study --matrix paper-d38 --out study-d38
   wetbed study --matrix paper --reference ~/SPHERIC_TestCase5/ --out study-d18
   wetbed study --matrix my-matrix.toml --shard 3/8 --jobs 1 --out study
@@ -21,8 +22,8 @@ whose run and post-processing are complete with the same parameters is never
 recomputed. Shards of one study write into the same STUDY_DIR; every run
 rewrites the study table from all the cases finished so far.")]
 pub struct StudyArgs {
-    /// A built-in matrix (`paper`, `paper-d38`, `quick`; see --list) or a
-    /// matrix TOML file.
+    /// A built-in matrix (`paper`, `paper-d38`, `quick`, `open-questions`;
+    /// see --list) or a matrix TOML file.
     #[arg(long, default_value = "quick")]
     pub matrix: String,
     /// Keep only the cases with these axis values, e.g. `eos=morris,res=4`
@@ -53,7 +54,9 @@ pub struct StudyArgs {
     /// Run again the cases that failed in an earlier run.
     #[arg(long)]
     pub retry_failed: bool,
-    /// Print the ids of the cases that would run, one per line, and stop.
+    /// Print the ids of the cases that would run, one per line, and stop;
+    /// stderr gets each case's particles, steps and estimated CPU time, and
+    /// the total.
     #[arg(long)]
     pub dry_run: bool,
     /// List the built-in matrices and stop.
@@ -83,6 +86,9 @@ pub fn execute(args: StudyArgs) -> anyhow::Result<()> {
         for case in &selection.cases {
             println!("{}", case.id);
         }
+        // The ids alone on stdout (scripts read them); the costs for people.
+        let costs = study::estimate::cost_table(&selection.cases).map_err(bad_input)?;
+        eprint!("{costs}");
         return Ok(());
     }
     let out = args

@@ -9,6 +9,7 @@
 //! post-processor do the work.
 
 pub mod engine;
+pub mod estimate;
 pub mod matrix;
 pub mod runner;
 pub mod select;

@@ -1,0 +1,84 @@
+//! The d = 38 mm reference run through `wetbed run` and `wetbed post`: its
+//! mean error stays what it was before the error band was added, and the
+//! band (errors against the profile moved by -0.7 cm and +0.7 cm) brackets it.
+
+use std::path::Path;
+use std::process::Command;
+
+fn wetbed(args: &[&str], paths: &[&Path]) {
+    let out = Command::new(env!("CARGO_BIN_EXE_wetbed"))
+        .args(args)
+        .args(paths)
+        .output()
+        .expect("the wetbed binary runs");
+    assert!(
+        out.status.success(),
+        "wetbed {args:?} failed: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
+#[test]
+fn the_d38_mean_error_is_unchanged_and_its_band_brackets_it() {
+    let tmp = tempfile::tempdir().unwrap();
+    let run = tmp.path().join("d38");
+    wetbed(
+        &[
+            "run",
+            "--depth",
+            "0.038",
+            "--res",
+            "4",
+            "--eos",
+            "morris",
+            "--q1",
+            "0.1",
+            "--q2",
+            "0",
+            "--c0",
+            "12.1",
+            "--t-end",
+            "0.55",
+            "--at",
+            "0.113,0.176,0.238,0.3,0.363,0.425,0.488,0.55",
+            "--out",
+        ],
+        &[&run],
+    );
+    let post = run.join("post");
+    wetbed(
+        &[
+            "post",
+            "--reference",
+            "spheric-d38",
+            "--shift",
+            "0.043",
+            "--out",
+        ],
+        &[&post, &run],
+    );
+    let text = std::fs::read_to_string(post.join("metrics.json")).expect("post wrote metrics.json");
+    let m: serde_json::Value = serde_json::from_str(&text).unwrap();
+    // The value of the commits before the band (bit for bit: the solver is
+    // deterministic and the band reuses the same fluid mask).
+    // Compared as text: serde_json's default float parser may be one ulp off.
+    assert!(
+        text.contains("\"mean_error\": 0.12131623245273741,"),
+        "{text}"
+    );
+    assert_eq!(m["profile_offset"].as_f64(), Some(0.007));
+    let f = |k: &str| m[k].as_f64().unwrap_or_else(|| panic!("{k} missing"));
+    let (mean, down, up) = (f("mean_error"), f("mean_error_down"), f("mean_error_up"));
+    assert_eq!(f("mean_error_low"), mean.min(down).min(up));
+    assert_eq!(f("mean_error_high"), mean.max(down).max(up));
+    assert!(f("mean_error_low") < f("mean_error_high"));
+    // Each per-time offset error is there, and their mean is the band's input.
+    let per_time = m["per_time"].as_array().unwrap();
+    assert_eq!(per_time.len(), 8);
+    let mean_down: f64 = per_time
+        .iter()
+        .map(|t| t["error_down"].as_f64().unwrap())
+        .sum::<f64>()
+        / 8.0;
+    assert!((mean_down - down).abs() < 1e-15);
+}
