@@ -30,6 +30,7 @@ pub mod kernel;
 pub mod neighbours;
 pub mod output;
 pub mod particles;
+pub mod probe;
 pub mod rates;
 pub mod run;
 pub mod shepard;
