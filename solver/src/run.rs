@@ -6,10 +6,10 @@ use std::time::Instant;
 use crate::config::CaseConfig;
 use crate::error::SolverError;
 use crate::geometry::Geometry;
-use crate::output::Snapshot;
 use crate::output::dump::write_parquet;
 use crate::output::manifest::{DumpEntry, FORMAT_VERSION, ParticleCounts, RunManifest, RunStatus};
 use crate::output::vtk::write_vtp;
+use crate::output::{Snapshot, TEMPORARY_PREFIX};
 use crate::particles::kind;
 use crate::simulation::Simulation;
 
@@ -124,6 +124,9 @@ fn drive(
 ) -> Result<RunSummary, SolverError> {
     let dump_dir = out_dir.join("dumps");
     std::fs::create_dir_all(&dump_dir).map_err(|e| SolverError::output(&dump_dir, e))?;
+    for dir in [out_dir, &dump_dir] {
+        remove_temporaries(dir)?;
+    }
     let times = dump_times(case);
     let mut manifest = new_manifest(case, &sim);
     manifest.dumps = (0..dumps_written)
@@ -187,6 +190,25 @@ fn drive(
         wall_time_s: manifest.wall_time_s,
         dumps: manifest.dumps,
     })
+}
+
+/// Removes the temporary files of atomic writes ([`TEMPORARY_PREFIX`]) that
+/// a killed run left in `dir`: one run writes a run directory at a time, so
+/// none of them is being written now.
+fn remove_temporaries(dir: &Path) -> Result<(), SolverError> {
+    let entries = std::fs::read_dir(dir).map_err(|e| SolverError::output(dir, e))?;
+    for entry in entries.flatten() {
+        let stale = entry
+            .file_name()
+            .to_string_lossy()
+            .starts_with(TEMPORARY_PREFIX)
+            && entry.file_type().is_ok_and(|t| t.is_file());
+        if stale {
+            std::fs::remove_file(entry.path())
+                .map_err(|e| SolverError::output(&entry.path(), e))?;
+        }
+    }
+    Ok(())
 }
 
 /// run.json of a case at its start: no dumps yet, status running.

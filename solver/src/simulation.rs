@@ -1,5 +1,6 @@
 //! The simulation: the particle state and the step that advances it.
 
+pub mod checkpoint;
 
 use std::time::Instant;
 

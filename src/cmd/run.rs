@@ -1,6 +1,6 @@
 //! `wetbed run`: one simulation of the dam break, from a case file and/or flags.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
@@ -8,6 +8,8 @@ use wetbed_solver::{
     CaseConfig, EosKind, IntegratorKind, Progress, ProgressSink, SmoothingMode, SolverError,
     WallKind,
 };
+
+use wetbed_solver::run::{CHECKPOINT_FILE, Checkpoint};
 
 use crate::exit::{bad_input, blow_up};
 
@@ -18,7 +20,9 @@ use crate::exit::{bad_input, blow_up};
   wetbed run --out runs/default
   wetbed run --depth 0.038 --res 4 --eos morris --q1 0.1 --q2 0 --c0 12.1 --t-end 0.55 \\
              --at 0.113,0.176,0.238,0.3,0.363,0.425,0.488,0.55 --out runs/d38
-  wetbed run --case runs/d38/run.json --res 6 --out runs/d38-res6")]
+  wetbed run --case runs/d38/run.json --res 6 --out runs/d38-res6
+  wetbed run --res 10 --checkpoint-every 0.01 --out runs/res10   (killed? then:)
+  wetbed run --resume runs/res10")]
 pub struct RunArgs {
     /// Case file: TOML with the flag names as keys, or a run.json (its `case`).
     #[arg(long, value_name = "FILE")]
@@ -71,9 +75,16 @@ pub struct RunArgs {
     /// Also write each dump as VTK PolyData (.vtp) for ParaView.
     #[arg(long)]
     vtk: bool,
+    /// Write RUN_DIR/checkpoint every SECONDS of simulated time (0 = never), for --resume.
+    #[arg(long, value_name = "SECONDS")]
+    checkpoint_every: Option<f64>,
+    /// Continue the run in RUN_DIR from its checkpoint, bit for bit as if never stopped
+    /// (the case comes from the checkpoint; without one the run starts again from its run.json).
+    #[arg(long, value_name = "RUN_DIR", conflicts_with_all = ["case", "out"])]
+    resume: Option<PathBuf>,
     /// Run directory (run.json and dumps/).
-    #[arg(long, value_name = "RUN_DIR")]
-    out: PathBuf,
+    #[arg(long, value_name = "RUN_DIR", required_unless_present = "resume")]
+    out: Option<PathBuf>,
     /// No progress bar.
     #[arg(long, short)]
     quiet: bool,
@@ -112,10 +123,15 @@ enum IntegratorArg {
 impl RunArgs {
     /// The case: the file (or the defaults), then every flag given on top.
     fn case(&self) -> anyhow::Result<CaseConfig> {
-        let mut case = match &self.case {
+        let base = match &self.case {
             Some(path) => CaseConfig::from_path(path).map_err(bad_input)?,
             None => CaseConfig::default(),
         };
+        self.with_flags(base)
+    }
+
+    /// `case` with every flag given on top, range-checked.
+    fn with_flags(&self, mut case: CaseConfig) -> anyhow::Result<CaseConfig> {
         fn set<T: Clone>(slot: &mut T, flag: &Option<T>) {
             if let Some(v) = flag {
                 *slot = v.clone();
@@ -137,6 +153,7 @@ impl RunArgs {
         set(&mut case.t_end, &self.t_end);
         set(&mut case.dump_every, &self.dump_every);
         set(&mut case.at, &self.at);
+        set(&mut case.checkpoint_every, &self.checkpoint_every);
         case.vtk |= self.vtk;
         if let Some(e) = self.eos {
             case.eos = match e {
@@ -184,9 +201,29 @@ impl ProgressSink for Bar {
     }
 }
 
-/// Runs the case, showing a progress bar; a blow-up exits through `exit::blow_up` (code 3).
+/// How a run starts: at t = 0, or from the checkpoint of its directory.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Start {
+    Fresh,
+    Resume,
+}
+
+/// Runs the case (or resumes a run), showing a progress bar; a blow-up
+/// exits through `exit::blow_up` (code 3).
 pub fn execute(args: RunArgs) -> anyhow::Result<()> {
-    let case = args.case()?;
+    let (case, out, start) = match &args.resume {
+        Some(dir) => match resumed_case(&args, dir)? {
+            Some((case, start)) => (case, dir.clone(), start),
+            None => return Ok(()),
+        },
+        None => {
+            let out = args
+                .out
+                .clone()
+                .expect("clap requires --out without --resume");
+            (args.case()?, out, Start::Fresh)
+        }
+    };
     let d0 = case.d0();
     let geometry = wetbed_solver::Geometry::dam_break(case.depth);
     eprintln!(
@@ -208,7 +245,10 @@ pub fn execute(args: RunArgs) -> anyhow::Result<()> {
             .expect("static progress template"),
     );
     let mut sink = Bar(bar);
-    let result = wetbed_solver::run_case(&case, &args.out, &mut sink);
+    let result = match start {
+        Start::Fresh => wetbed_solver::run_case(&case, &out, &mut sink),
+        Start::Resume => wetbed_solver::run::resume_run(&out, &mut sink),
+    };
     sink.0.finish_and_clear();
     match result {
         Ok(summary) => {
@@ -220,15 +260,67 @@ pub fn execute(args: RunArgs) -> anyhow::Result<()> {
                 summary.steps,
                 summary.wall_time_s,
                 summary.dumps.len(),
-                args.out.join("dumps").display()
+                out.join("dumps").display()
             );
             Ok(())
         }
         Err(err @ SolverError::BlowUp { .. }) => Err(blow_up(format!(
             "{err} (dumps so far kept; {} has status \"failed\")",
-            args.out.join("run.json").display()
+            out.join("run.json").display()
         ))),
         Err(err @ (SolverError::Unsupported(_) | SolverError::Case { .. })) => Err(bad_input(err)),
         Err(err) => Err(anyhow::Error::new(err)),
     }
+}
+
+/// The case of `--resume DIR` and how to start it: from the checkpoint;
+/// from t = 0 with run.json's case when the run was stopped before its
+/// first checkpoint; `None` when run.json says the run is finished. Flags
+/// that would change the case are refused (the result would not be the
+/// run's any more).
+fn resumed_case(args: &RunArgs, dir: &Path) -> anyhow::Result<Option<(CaseConfig, Start)>> {
+    let checkpoint = dir.join(CHECKPOINT_FILE);
+    let run_json = dir.join("run.json");
+    let (case, start) = if checkpoint.exists() {
+        let saved = Checkpoint::read(&checkpoint).map_err(bad_input)?;
+        eprintln!(
+            "resuming {} from its checkpoint at t = {} s ({} dumps written)",
+            dir.display(),
+            saved.time,
+            saved.dumps_written
+        );
+        (saved.case, Start::Resume)
+    } else if run_json.is_file() {
+        let case = CaseConfig::from_path(&run_json).map_err(bad_input)?;
+        if run_status(&run_json).as_deref() == Some("finished") {
+            println!("{}: the run is finished; nothing to resume", dir.display());
+            return Ok(None);
+        }
+        eprintln!(
+            "{}: no checkpoint (yet); the run starts again from t = 0",
+            dir.display()
+        );
+        (case, Start::Fresh)
+    } else {
+        return Err(bad_input(format!(
+            "{}: no checkpoint and no run.json: nothing to resume (start runs with --checkpoint-every to make them resumable)",
+            dir.display()
+        )));
+    };
+    if args.with_flags(case.clone())? != case {
+        return Err(bad_input(format!(
+            "--resume continues the case of {} as it is: drop the flags that change it \
+             (to change parameters, start a new run with --case {})",
+            dir.display(),
+            run_json.display()
+        )));
+    }
+    Ok(Some((case, start)))
+}
+
+/// The `status` of a run.json, when it can be read.
+fn run_status(run_json: &Path) -> Option<String> {
+    let text = std::fs::read_to_string(run_json).ok()?;
+    let value: serde_json::Value = serde_json::from_str(&text).ok()?;
+    value.get("status")?.as_str().map(str::to_string)
 }

@@ -10,6 +10,10 @@ use std::path::Path;
 
 use crate::error::SolverError;
 
+/// How the temporary files of [`write_atomically`] are named (a killed
+/// run's leftovers are recognised by it and removed when it resumes).
+pub const TEMPORARY_PREFIX: &str = ".tmp";
+
 /// Writes `path` atomically: `write` fills a uniquely named temporary file
 /// in the same directory (tempfile), which is then renamed over `path`, so
 /// readers (and a killed run) only ever see whole files.
@@ -19,7 +23,9 @@ pub fn write_atomically(
 ) -> Result<(), SolverError> {
     let dir = path.parent().filter(|d| !d.as_os_str().is_empty());
     let result = (|| {
-        let tmp = tempfile::NamedTempFile::new_in(dir.unwrap_or(Path::new(".")))
+        let tmp = tempfile::Builder::new()
+            .prefix(TEMPORARY_PREFIX)
+            .tempfile_in(dir.unwrap_or(Path::new(".")))
             .map_err(|e| e.to_string())?;
         let (file, tmp_path) = tmp.into_parts();
         let mut out = BufWriter::new(file);

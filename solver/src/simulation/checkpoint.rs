@@ -6,11 +6,14 @@
 //! (the particles are sorted by cell with a *stable* sort, so their order
 //! is state too): the particles (all fields, `x_prev`/`y_prev` included),
 //! the rates of the last evaluation, the time, the step count and the force
-//! criterion of the last momentum pass. The wall models carry no state of
+//! criterion of the last momentum pass, and the reference state of the
+//! Verlet neighbour list (the positions and h it was built at: the list is
+//! rebuilt from them, the sort order being already restored, so its
+//! candidates come in the same order). The wall models carry no state of
 //! their own (the walls and the gate are functions of the case and the
 //! time; wall particles, when a model has them, are particles). What the
-//! step rebuilds from scratch every time (the cell grid, the packed pair
-//! data, the pair cache) is not stored. A state added to [`Simulation`]
+//! step rebuilds from scratch every time (the packed pair data, the pair
+//! cache) is not stored. A state added to [`Simulation`]
 //! must be added here; `tests/checkpoint_resume.rs` (a run killed after a
 //! checkpoint, resumed and compared dump by dump) is what proves it.
 //!
@@ -88,6 +91,14 @@ impl Simulation {
         out.f64(self.time);
         out.u64(self.steps);
         out.f64(self.force_step);
+        // The neighbour list: its order of candidates is the order of the sums.
+        match self.neighbour_reference() {
+            None => out.u64(0),
+            Some(reference) => {
+                out.u64(1);
+                reference.iter().for_each(|field| out.f64s(field));
+            }
+        }
         Checkpoint {
             case: case.clone(),
             dumps_written,
@@ -130,9 +141,22 @@ impl Simulation {
         self.time = input.f64("time")?;
         self.steps = input.u64("steps")?;
         self.force_step = input.f64("force_step")?;
+        let built = input.u64("neighbour list flag")? == 1;
+        let reference = if built {
+            Some([
+                input.f64s(n, "x_ref")?,
+                input.f64s(n, "y_ref")?,
+                input.f64s(n, "h_ref")?,
+            ])
+        } else {
+            None
+        };
         input.finish()?;
         if !valid_permutation(&self.particles.id) {
             return Err("the particle ids are not a permutation of 0..n".into());
+        }
+        if let Some(reference) = reference {
+            self.restore_neighbours(reference)?;
         }
         // Whatever the last step cached belongs to the old state.
         self.cache.invalidate();

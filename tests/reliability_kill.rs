@@ -1,0 +1,346 @@
+//! Killed runs and studies (issue 7, item 3): `wetbed run --checkpoint-every`
+//! and `wetbed study` are killed with SIGKILL at 20 pseudo-random moments
+//! each (a fixed seed, so a failure replays) and started again after every
+//! kill. After each kill every file they left must be whole: each run.json,
+//! study-case.json and metrics.json parses, each Parquet file (dumps, grids,
+//! the study table) reads, each CSV reads and ends with a newline, a
+//! checkpoint passes its checksum. At the end the resumed run's dumps are
+//! byte for byte those of an uninterrupted run (and its run.json lists the
+//! same dumps at the same times after the same number of steps), and the
+//! killed study's table equals an uninterrupted study's except for the
+//! wall-time column.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+use std::time::{Duration, Instant};
+
+use polars::prelude::*;
+
+/// Kills per scenario.
+const KILLS: usize = 20;
+
+/// The two scenarios run one after the other: on a small machine two
+/// killers at once would only slow each other down.
+static ONE_AT_A_TIME: std::sync::Mutex<()> = std::sync::Mutex::new(());
+
+fn one_at_a_time() -> std::sync::MutexGuard<'static, ()> {
+    ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner())
+}
+
+/// A small xorshift generator: reproducible kill moments without a dependency.
+struct Moments(u64);
+
+impl Moments {
+    /// A moment in [0, span), uniformly.
+    fn next(&mut self, span: Duration) -> Duration {
+        self.0 ^= self.0 << 13;
+        self.0 ^= self.0 >> 7;
+        self.0 ^= self.0 << 17;
+        span.mul_f64((self.0 >> 11) as f64 / (1u64 << 53) as f64)
+    }
+}
+
+fn wetbed() -> Command {
+    let mut cmd = Command::new(env!("CARGO_BIN_EXE_wetbed"));
+    cmd.stdout(Stdio::null()).stderr(Stdio::null());
+    cmd
+}
+
+/// Runs `cmd` to its end and returns how long it took; it must succeed.
+fn run_to_end(cmd: &mut Command) -> Duration {
+    let start = Instant::now();
+    let out = cmd.stderr(Stdio::piped()).output().unwrap();
+    assert!(
+        out.status.success(),
+        "{:?} failed: {}",
+        cmd,
+        String::from_utf8_lossy(&out.stderr)
+    );
+    start.elapsed()
+}
+
+/// Starts `cmd` and kills it with SIGKILL after `after` (or lets it end
+/// first, which it must do successfully); true when it was killed.
+fn kill_after(cmd: &mut Command, after: Duration) -> bool {
+    let mut child = cmd.spawn().unwrap();
+    let start = Instant::now();
+    while start.elapsed() < after {
+        if let Some(status) = child.try_wait().unwrap() {
+            assert!(status.success(), "{cmd:?} ended with {status}");
+            return false;
+        }
+        std::thread::sleep(Duration::from_millis(2));
+    }
+    child.kill().unwrap(); // SIGKILL on Unix
+    child.wait().unwrap();
+    true
+}
+
+/// Every file under `dir`, recursively.
+fn files_under(dir: &Path) -> Vec<PathBuf> {
+    let mut files = Vec::new();
+    for entry in std::fs::read_dir(dir).into_iter().flatten().flatten() {
+        let path = entry.path();
+        if path.is_dir() {
+            files.extend(files_under(&path));
+        } else {
+            files.push(path);
+        }
+    }
+    files.sort();
+    files
+}
+
+/// A temporary file of an atomic write (tempfile's `.tmpXXXXXX`), or the
+/// trash of a study's wipe, under `dir`: not a result, never read by wetbed.
+fn is_in_flight(dir: &Path, path: &Path) -> bool {
+    let inside = path.strip_prefix(dir).expect("a file under the directory");
+    inside.components().any(|c| {
+        let name = c.as_os_str().to_string_lossy();
+        name.starts_with(".tmp") || name.starts_with(".trash-")
+    })
+}
+
+/// Asserts that every result file under `dir` is whole (see the module doc).
+fn assert_all_whole(dir: &Path, after: &str) {
+    for path in files_under(dir) {
+        if is_in_flight(dir, &path) {
+            continue;
+        }
+        let bytes = std::fs::read(&path).unwrap();
+        let name = path.file_name().unwrap().to_string_lossy().into_owned();
+        let broken = |why: String| panic!("{after}: {} is broken: {why}", path.display());
+        match path.extension().and_then(|e| e.to_str()) {
+            Some("json") => {
+                if let Err(e) = serde_json::from_slice::<serde_json::Value>(&bytes) {
+                    broken(e.to_string());
+                }
+            }
+            Some("parquet") => {
+                if let Err(e) = ParquetReader::new(std::io::Cursor::new(bytes)).finish() {
+                    broken(e.to_string());
+                }
+            }
+            Some("csv") => {
+                if !bytes.is_empty() && !bytes.ends_with(b"\n") {
+                    broken("does not end with a newline".into());
+                }
+                let read = CsvReadOptions::default()
+                    .with_has_header(true)
+                    .try_into_reader_with_file_path(Some(path.clone()))
+                    .and_then(|r| r.finish());
+                if let (false, Err(e)) = (bytes.is_empty(), read) {
+                    broken(e.to_string());
+                }
+            }
+            _ if name == wetbed_solver::run::CHECKPOINT_FILE => {
+                if let Err(e) = wetbed_solver::run::Checkpoint::read(&path) {
+                    broken(e.to_string());
+                }
+            }
+            _ => {}
+        }
+    }
+}
+
+/// The leftovers of atomic writes under `dir`.
+fn temporary_files(dir: &Path) -> Vec<PathBuf> {
+    files_under(dir)
+        .into_iter()
+        .filter(|p| is_in_flight(dir, p))
+        .collect()
+}
+
+/// res 4 at d = 38 mm (1,280 particles), reduced c0, leap-frog with a
+/// dynamic h (every state field matters), 16 dumps, a checkpoint every
+/// 0.01 s: about a second uninterrupted.
+const RUN_FLAGS: &[&str] = &[
+    "run",
+    "--quiet",
+    "--depth",
+    "0.038",
+    "--res",
+    "4",
+    "--eos",
+    "morris",
+    "--c0",
+    "12.1",
+    "--integrator",
+    "leapfrog",
+    "--h",
+    "dynamic",
+    "--t-end",
+    "0.3",
+    "--dump-every",
+    "0.02",
+    "--checkpoint-every",
+    "0.01",
+];
+
+fn fresh_run(out: &Path) -> Command {
+    let mut cmd = wetbed();
+    cmd.args(RUN_FLAGS).arg("--out").arg(out);
+    cmd
+}
+
+/// `--resume` once run.json exists (with or without a checkpoint), the
+/// original command before that.
+fn rerun(out: &Path) -> Command {
+    if out.join("run.json").is_file() {
+        let mut cmd = wetbed();
+        cmd.args(["run", "--quiet", "--resume"]).arg(out);
+        cmd
+    } else {
+        fresh_run(out)
+    }
+}
+
+fn manifest(dir: &Path) -> wetbed_solver::RunManifest {
+    serde_json::from_str(&std::fs::read_to_string(dir.join("run.json")).unwrap()).unwrap()
+}
+
+#[test]
+fn a_run_killed_20_times_and_resumed_writes_the_dumps_of_an_uninterrupted_run() {
+    let _alone = one_at_a_time();
+    let tmp = tempfile::tempdir().unwrap();
+    let whole = tmp.path().join("whole");
+    let span = run_to_end(&mut fresh_run(&whole));
+    let killed = tmp.path().join("killed");
+    let mut moments = Moments(0x5eed_0001);
+    let mut kills = 0;
+    let mut attempts = 0;
+    while kills < KILLS {
+        attempts += 1;
+        assert!(
+            attempts < 10 * KILLS,
+            "the run keeps ending before its kill"
+        );
+        if kill_after(&mut rerun(&killed), moments.next(span)) {
+            kills += 1;
+            assert_all_whole(&killed, &format!("kill {kills}"));
+        }
+        if manifest_finished(&killed) {
+            // Finished between kills: start over so that every kill lands in a run.
+            std::fs::remove_dir_all(&killed).unwrap();
+        }
+    }
+    run_to_end(&mut rerun(&killed));
+    assert_all_whole(&killed, "the end");
+
+    let (a, b) = (manifest(&whole), manifest(&killed));
+    assert_eq!(b.status, wetbed_solver::RunStatus::Finished);
+    assert_eq!(a.dumps, b.dumps, "run.json lists other dumps");
+    assert_eq!(a.steps, b.steps);
+    assert_eq!(a.case, b.case);
+    for dump in &a.dumps {
+        let left = std::fs::read(whole.join(&dump.file)).unwrap();
+        let right = std::fs::read(killed.join(&dump.file)).unwrap();
+        assert!(left == right, "{} differs after the kills", dump.file);
+    }
+    assert!(
+        !killed.join(wetbed_solver::run::CHECKPOINT_FILE).exists(),
+        "a finished run keeps no checkpoint"
+    );
+    assert_eq!(temporary_files(&killed), Vec::<PathBuf>::new());
+}
+
+fn manifest_finished(dir: &Path) -> bool {
+    std::fs::read_to_string(dir.join("run.json"))
+        .ok()
+        .and_then(|t| serde_json::from_str::<wetbed_solver::RunManifest>(&t).ok())
+        .is_some_and(|m| m.status == wetbed_solver::RunStatus::Finished)
+}
+
+/// Four tiny cases (res 3, reduced c0, 0.12 s), judged against Stoker at
+/// one time: about 2 s for the whole study.
+const TINY_MATRIX: &str = r#"
+description = "killed 20 times"
+reference = "stoker:0.156"
+shift = 0.043
+
+[fixed]
+depth = 0.038
+res = 3
+c0 = 12.1
+t_end = 0.12
+dump_every = 0.0
+
+[[axis]]
+name = "eos"
+values = ["morris", "linear-polynomial"]
+
+[[axis]]
+name = "q"
+prefix = "q"
+values = [{ q1 = 0.1, q2 = 0.0 }, { q1 = 1.0, q2 = 1.0 }]
+"#;
+
+fn study(matrix: &Path, out: &Path) -> Command {
+    let mut cmd = wetbed();
+    cmd.args(["study", "--jobs", "2", "--matrix"])
+        .arg(matrix)
+        .arg("--out")
+        .arg(out);
+    cmd
+}
+
+/// The study table without its wall-time column.
+fn table_without_wall_time(out: &Path) -> Vec<wetbed_reports::StudyRow> {
+    let mut rows = wetbed_reports::read_study_table(out).expect("the study table reads back");
+    for row in &mut rows {
+        row.wall_time_s = 0.0;
+    }
+    rows
+}
+
+/// study.csv without its `wall_time_s` column.
+fn csv_without_wall_time(out: &Path) -> DataFrame {
+    CsvReadOptions::default()
+        .with_has_header(true)
+        .try_into_reader_with_file_path(Some(out.join("study.csv")))
+        .and_then(|r| r.finish())
+        .and_then(|frame| frame.drop("wall_time_s"))
+        .expect("study.csv reads back with a wall_time_s column")
+}
+
+#[test]
+fn a_study_killed_20_times_finishes_with_the_table_of_an_uninterrupted_one() {
+    let _alone = one_at_a_time();
+    let tmp = tempfile::tempdir().unwrap();
+    let matrix = tmp.path().join("tiny.toml");
+    std::fs::write(&matrix, TINY_MATRIX).unwrap();
+    let whole = tmp.path().join("whole");
+    let span = run_to_end(&mut study(&matrix, &whole));
+    let killed = tmp.path().join("killed");
+    let mut moments = Moments(0x5eed_0002);
+    let mut kills = 0;
+    let mut attempts = 0;
+    while kills < KILLS {
+        attempts += 1;
+        assert!(
+            attempts < 10 * KILLS,
+            "the study keeps ending before its kill"
+        );
+        if kill_after(&mut study(&matrix, &killed), moments.next(span)) {
+            kills += 1;
+            assert_all_whole(&killed, &format!("kill {kills}"));
+        } else {
+            // Finished between kills: start over so that every kill lands in a study.
+            std::fs::remove_dir_all(&killed).unwrap();
+        }
+    }
+    run_to_end(&mut study(&matrix, &killed));
+    assert_all_whole(&killed, "the end");
+    assert_eq!(
+        table_without_wall_time(&killed),
+        table_without_wall_time(&whole)
+    );
+    assert_eq!(
+        csv_without_wall_time(&killed),
+        csv_without_wall_time(&whole)
+    );
+    assert_eq!(
+        temporary_files(&killed.join("cases")),
+        Vec::<PathBuf>::new()
+    );
+}
