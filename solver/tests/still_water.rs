@@ -1,12 +1,14 @@
 //! Still water: a 0.15 m column at rest in a closed box stays at rest,
 //! inside the box, with its mass and particle count unchanged and a
 //! hydrostatic load on the bed (SPEC "must show" 1; issue 6 for the DBC
-//! walls). One mechanism, [`still_water`], parameterised by the wall model
-//! and the integrator.
+//! walls). One mechanism, [`still_water`], parameterised by the wall model,
+//! the integrator and the density diffusion.
 
 use wetbed_solver::constants::{GRAVITY, RHO0};
 use wetbed_solver::particles::kind;
-use wetbed_solver::{CaseConfig, EosKind, Geometry, IntegratorKind, Simulation, WallKind};
+use wetbed_solver::{
+    CaseConfig, DiffusionKind, EosKind, Geometry, IntegratorKind, Simulation, WallKind,
+};
 
 /// Column height H, m.
 const H: f64 = 0.15;
@@ -33,13 +35,18 @@ struct BedPressures {
 /// averaged over the last 0.1 s (two acoustic periods 4 H / c0 of the
 /// column: the weak viscosity q1 = 0.1 leaves the start-up oscillation of a
 /// few percent undamped at any instant).
-fn still_water(walls: WallKind, integrator: IntegratorKind) -> BedPressures {
+fn still_water(
+    walls: WallKind,
+    integrator: IntegratorKind,
+    density_diffusion: DiffusionKind,
+) -> BedPressures {
     let d0 = H / 30.0;
     let case = CaseConfig {
         eos: EosKind::Tait,
         c0: 10.0 * (GRAVITY * H).sqrt(),
         walls,
         integrator,
+        density_diffusion,
         t_end: 0.5,
         dp: Some(d0),
         ..CaseConfig::default()
@@ -82,7 +89,7 @@ fn still_water(walls: WallKind, integrator: IntegratorKind) -> BedPressures {
         );
     }
     eprintln!(
-        "{walls:?} {integrator:?}: bottom row {bottom_row:.1} Pa, bed probe {probe:.1} Pa, \
+        "{walls:?} {integrator:?} {density_diffusion:?}: bottom row {bottom_row:.1} Pa, bed probe {probe:.1} Pa, \
          contact load {contact_load:.1} Pa, rho0 g H = {HYDROSTATIC:.1} Pa, max speed {speed_max:.4} m/s"
     );
     BedPressures {
@@ -137,13 +144,21 @@ fn within_5_percent(what: &str, value: f64) {
 /// bed reads) is hydrostatic within 5 %.
 #[test]
 fn still_water_penalty_symplectic_euler() {
-    let bed = still_water(WallKind::Penalty, IntegratorKind::SymplecticEuler);
+    let bed = still_water(
+        WallKind::Penalty,
+        IntegratorKind::SymplecticEuler,
+        DiffusionKind::None,
+    );
     within_5_percent("bed contact load", bed.contact_load);
 }
 
 #[test]
 fn still_water_penalty_leapfrog() {
-    let bed = still_water(WallKind::Penalty, IntegratorKind::Leapfrog);
+    let bed = still_water(
+        WallKind::Penalty,
+        IntegratorKind::Leapfrog,
+        DiffusionKind::None,
+    );
     within_5_percent("bed contact load", bed.contact_load);
 }
 
@@ -151,14 +166,18 @@ fn still_water_penalty_leapfrog() {
 /// interpolated pressure at the bed are hydrostatic within 5 %.
 #[test]
 fn still_water_dbc_symplectic_euler() {
-    let bed = still_water(WallKind::Dbc, IntegratorKind::SymplecticEuler);
+    let bed = still_water(
+        WallKind::Dbc,
+        IntegratorKind::SymplecticEuler,
+        DiffusionKind::None,
+    );
     within_5_percent("bottom-row pressure", bed.bottom_row);
     within_5_percent("bed probe pressure", bed.probe);
 }
 
 #[test]
 fn still_water_dbc_leapfrog() {
-    let bed = still_water(WallKind::Dbc, IntegratorKind::Leapfrog);
+    let bed = still_water(WallKind::Dbc, IntegratorKind::Leapfrog, DiffusionKind::None);
     within_5_percent("bottom-row pressure", bed.bottom_row);
     within_5_percent("bed probe pressure", bed.probe);
 }
@@ -171,6 +190,39 @@ fn still_water_dbc_leapfrog() {
 #[test]
 #[ignore = "penalty walls overestimate the bottom-row pressure by ~25 %; see the doc comment"]
 fn still_water_penalty_bottom_pressure_is_hydrostatic() {
-    let bed = still_water(WallKind::Penalty, IntegratorKind::SymplecticEuler);
+    let bed = still_water(
+        WallKind::Penalty,
+        IntegratorKind::SymplecticEuler,
+        DiffusionKind::None,
+    );
     within_5_percent("bottom-row pressure", bed.bottom_row);
+}
+
+/// delta-SPH 0.1 on the DBC column, leap-frog: Fourtakas's term leaves
+/// the hydrostatic state alone (measured: bottom row 1470.3 Pa, bed probe
+/// 1464.9 Pa), while Molteni's, which is not zero at the free surface of a
+/// hydrostatic column (unit test in `diffusion`), drains the column's
+/// pressure (measured: 1380.8 Pa, 6.2 % low, after 0.5 s). That is why the
+/// `modern` preset uses Fourtakas. Tested: Fourtakas within 5 %, Molteni
+/// at least 3 % below it.
+#[test]
+fn still_water_dbc_fourtakas_stays_hydrostatic_where_molteni_drifts() {
+    let fourtakas = still_water(
+        WallKind::Dbc,
+        IntegratorKind::Leapfrog,
+        DiffusionKind::Fourtakas,
+    );
+    within_5_percent("bottom-row pressure", fourtakas.bottom_row);
+    within_5_percent("bed probe pressure", fourtakas.probe);
+    let molteni = still_water(
+        WallKind::Dbc,
+        IntegratorKind::Leapfrog,
+        DiffusionKind::Molteni,
+    );
+    assert!(
+        molteni.bottom_row < 0.97 * fourtakas.bottom_row,
+        "Molteni {:.1} Pa vs Fourtakas {:.1} Pa",
+        molteni.bottom_row,
+        fourtakas.bottom_row
+    );
 }
