@@ -31,9 +31,10 @@ pub struct Fig9Bar {
     pub min: Option<f64>,
     /// Largest mean error among the cases.
     pub max: Option<f64>,
-    /// Lower end of an uncertainty interval (fraction), when known.
+    /// Lower end of the error band (fraction): the mean over the bar's
+    /// cases of their `mean_error_low`; `None` unless every case has a band.
     pub low: Option<f64>,
-    /// Upper end of an uncertainty interval (fraction), when known.
+    /// Upper end of the error band (fraction), likewise from `mean_error_high`.
     pub high: Option<f64>,
     /// Ids of the finished cases averaged.
     pub cases: Vec<String>,
@@ -167,13 +168,17 @@ pub fn fig9_numbers(study: &Study, axis: &str) -> Fig9Numbers {
                     let (scored, failed): (Vec<&Case>, Vec<&Case>) =
                         slot.into_iter().partition(|c| c.mean_error().is_some());
                     let errors: Vec<f64> = scored.iter().filter_map(|c| c.mean_error()).collect();
+                    let bands: Option<Vec<(f64, f64)>> =
+                        scored.iter().map(|c| c.error_band()).collect();
+                    let (lows, highs): (Vec<f64>, Vec<f64>) =
+                        bands.unwrap_or_default().into_iter().unzip();
                     Fig9Bar {
                         pair: pair.clone(),
                         mean_error: mean(&errors),
                         min: errors.iter().copied().reduce(f64::min),
                         max: errors.iter().copied().reduce(f64::max),
-                        low: None,
-                        high: None,
+                        low: mean(&lows),
+                        high: mean(&highs),
                         cases: scored.iter().map(|c| c.row.case_id.clone()).collect(),
                         failed: failed.iter().map(|c| c.row.case_id.clone()).collect(),
                     }
@@ -213,6 +218,11 @@ pub fn fig9_figure(study: &Study, numbers: &Fig9Numbers) -> BuiltFigure {
     } else {
         format!("by {}", numbers.axis)
     };
+    let has_band = numbers
+        .groups
+        .iter()
+        .flat_map(|g| &g.bars)
+        .any(|b| b.low.is_some());
     let several = numbers
         .groups
         .iter()
@@ -247,7 +257,12 @@ pub fn fig9_figure(study: &Study, numbers: &Fig9Numbers) -> BuiltFigure {
         kind: FigureKind::MeanError,
         case_id: None,
         caption: format!(
-            "Mean overlap error (SPEC 5.6) per EOS x viscosity pair, {by}.{}",
+            "Mean overlap error (SPEC 5.6) per EOS x viscosity pair, {by}.{}{}",
+            if has_band {
+                " Whiskers: the error band, the lowest and highest of the mean errors against the experimental profile as digitised and moved down and up by its digitising scatter (post's profile offset, 0.7 cm by default)."
+            } else {
+                ""
+            },
             if several {
                 " Where a bar holds several cases (other parameters varied), it is their average; figures.json lists the cases, min and max."
             } else {

@@ -54,6 +54,15 @@ impl Case {
             .filter(|e| self.row.is_ok() && e.is_finite())
     }
 
+    /// The error band of the mean error (fractions): the lowest and
+    /// highest of the mean errors against the profile as digitised and moved
+    /// by the digitising scatter; `None` when the case has no band.
+    pub fn error_band(&self) -> Option<(f64, f64)> {
+        self.mean_error()?;
+        let (low, high) = (self.row.mean_error_low?, self.row.mean_error_high?);
+        (low.is_finite() && high.is_finite()).then_some((low, high))
+    }
+
     /// The value of parameter `name` as text ("" when absent).
     pub fn param(&self, name: &str) -> String {
         self.row

@@ -2,8 +2,12 @@
 //! `study.csv` (contract 5 of ARCHITECTURE.md) and read back from the Parquet.
 //!
 //! Column order: `case_id`, `status`, `failure`, every parameter (sorted by
-//! name), `particles`, `steps`, `wall_time_s`, `mean_error`, then
-//! `error_00..`, `front_00..`, `t_exp_00..` (one per reference time). A
+//! name), `particles`, `steps`, `wall_time_s`, `mean_error`,
+//! `mean_error_low`, `mean_error_high` (the error band: post's errors against
+//! the profile moved by -/+ the digitising scatter), `pressure_noise_pa`
+//! (the probe's noise), then `error_00..`, `front_00..`, `t_exp_00..` (one
+//! per reference time). A table written before the band and the noise
+//! existed reads back with them missing. A
 //! parameter's column type follows its values: all integers give Int64, all
 //! numbers Float64 (integers widened, so they read back as floats), all
 //! booleans Boolean, all strings String; anything else (lists, tables, mixed
@@ -29,7 +33,15 @@ pub const STUDY_CSV: &str = "study.csv";
 /// The fixed columns before the parameters.
 const LEADING: [&str; 3] = ["case_id", "status", "failure"];
 /// The fixed columns after the parameters.
-const TRAILING: [&str; 4] = ["particles", "steps", "wall_time_s", "mean_error"];
+const TRAILING: [&str; 7] = [
+    "particles",
+    "steps",
+    "wall_time_s",
+    "mean_error",
+    "mean_error_low",
+    "mean_error_high",
+    "pressure_noise_pa",
+];
 /// Prefixes of the per-reference-time columns, in table order.
 const PER_TIME: [&str; 3] = ["error", "front", "t_exp"];
 
@@ -57,6 +69,15 @@ pub struct StudyRow {
     pub wall_time_s: f64,
     /// Mean overlap error over the reference times (fraction), SPEC 5.6.
     pub mean_error: Option<f64>,
+    /// Lower end of the error band (fraction): the smallest of the mean
+    /// errors against the profile as digitised and moved down and up by the
+    /// digitising scatter (`post/metrics.json` `mean_error_low`).
+    pub mean_error_low: Option<f64>,
+    /// Upper end of the error band (fraction): the largest of the three.
+    pub mean_error_high: Option<f64>,
+    /// Pressure noise at the probe: the standard deviation of the
+    /// high-pass part of `probe.csv`, Pa; `None` without a probe.
+    pub pressure_noise_pa: Option<f64>,
     /// Overlap error per reference time (fraction), in reference order.
     pub errors: Vec<f64>,
     /// Simulated wave-front position per reference time, m from the left wall.
@@ -121,6 +142,9 @@ fn param_column(name: &str, values: &[Option<&serde_json::Value>]) -> Column {
     }
 }
 
+/// Reads one optional number of a row.
+type RowNumber = fn(&StudyRow) -> Option<f64>;
+
 /// Builds the data frame of the study table.
 fn study_frame(rows: &[StudyRow]) -> Result<DataFrame, String> {
     let param_names: std::collections::BTreeSet<&String> =
@@ -152,12 +176,16 @@ fn study_frame(rows: &[StudyRow]) -> Result<DataFrame, String> {
         "wall_time_s".into(),
         rows.iter().map(|r| r.wall_time_s).collect::<Vec<f64>>(),
     ));
-    columns.push(Column::new(
-        "mean_error".into(),
-        rows.iter()
-            .map(|r| r.mean_error)
-            .collect::<Vec<Option<f64>>>(),
-    ));
+    let optional: [(&str, RowNumber); 4] = [
+        ("mean_error", |r| r.mean_error),
+        ("mean_error_low", |r| r.mean_error_low),
+        ("mean_error_high", |r| r.mean_error_high),
+        ("pressure_noise_pa", |r| r.pressure_noise_pa),
+    ];
+    for (name, value) in optional {
+        let cells: Vec<Option<f64>> = rows.iter().map(value).collect();
+        columns.push(Column::new(name.into(), cells));
+    }
     for (i, prefix) in PER_TIME.iter().enumerate() {
         let times = rows
             .iter()
@@ -318,6 +346,14 @@ fn rows_from_frame(frame: &DataFrame) -> Result<Vec<StudyRow>, String> {
     let (case_id, status, failure) = (col("case_id")?, col("status")?, col("failure")?);
     let (particles, steps) = (col("particles")?, col("steps")?);
     let (wall_time, mean_error) = (col("wall_time_s")?, col("mean_error")?);
+    // Columns added after the first studies were written: absent is empty.
+    let later = |n: &str| ColumnReader::find(frame, n).ok();
+    let (low, high) = (later("mean_error_low"), later("mean_error_high"));
+    let noise = later("pressure_noise_pa");
+    let optional = |reader: &Option<ColumnReader>, row: usize| match reader {
+        Some(r) => r.number(row),
+        None => Ok(None),
+    };
     let per_time: Vec<Vec<ColumnReader>> = PER_TIME
         .iter()
         .map(|prefix| {
@@ -355,6 +391,9 @@ fn rows_from_frame(frame: &DataFrame) -> Result<Vec<StudyRow>, String> {
                 steps: steps.count(row)?,
                 wall_time_s: wall_time.number(row)?.unwrap_or(f64::NAN),
                 mean_error: mean_error.number(row)?,
+                mean_error_low: optional(&low, row)?,
+                mean_error_high: optional(&high, row)?,
+                pressure_noise_pa: optional(&noise, row)?,
                 errors: series(0)?,
                 fronts: series(1)?,
                 t_exp: series(2)?,
@@ -385,6 +424,9 @@ mod tests {
             steps: if ok { 1234 } else { 0 },
             wall_time_s: 1.5,
             mean_error: ok.then_some(0.25),
+            mean_error_low: ok.then_some(0.2),
+            mean_error_high: ok.then_some(0.31),
+            pressure_noise_pa: ok.then_some(1520.5),
             errors: if ok { vec![0.2, 0.3] } else { vec![] },
             fronts: if ok { vec![0.9, 1.1] } else { vec![] },
             t_exp: if ok { vec![0.156, 0.219] } else { vec![] },
@@ -411,7 +453,8 @@ mod tests {
         assert_eq!(
             header,
             "case_id,status,failure,at,eos,q1,res,vtk,particles,steps,wall_time_s,\
-             mean_error,error_00,error_01,front_00,front_01,t_exp_00,t_exp_01"
+             mean_error,mean_error_low,mean_error_high,pressure_noise_pa,\
+             error_00,error_01,front_00,front_01,t_exp_00,t_exp_01"
         );
     }
 
@@ -437,6 +480,28 @@ mod tests {
         a.params.insert("steps".to_owned(), json!(3));
         let err = write_study_table(dir.path(), &[a]).unwrap_err();
         assert!(err.to_string().contains("`steps`"), "{err}");
+    }
+
+    /// A study table written before the error band and the noise existed.
+    #[test]
+    fn a_table_without_the_later_columns_reads_with_them_empty() {
+        let dir = tempfile::tempdir().unwrap();
+        let rows = vec![row("a", "morris", 4, 0.1, true)];
+        let mut frame = study_frame(&rows).unwrap().drop_many([
+            "mean_error_low",
+            "mean_error_high",
+            "pressure_noise_pa",
+        ]);
+        let file = fs::File::create(dir.path().join(STUDY_PARQUET)).unwrap();
+        ParquetWriter::new(file).finish(&mut frame).unwrap();
+        let back = read_study_table(dir.path()).unwrap();
+        assert_eq!(back[0].mean_error, Some(0.25));
+        let later = (
+            back[0].mean_error_low,
+            back[0].mean_error_high,
+            back[0].pressure_noise_pa,
+        );
+        assert_eq!(later, (None, None, None));
     }
 
     #[test]

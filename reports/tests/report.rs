@@ -99,6 +99,13 @@ fn figure9_bars_are_the_means_of_their_cases() {
         "{gruneisen}"
     );
     assert_eq!(gruneisen["cases"].as_array().unwrap().len(), 2);
+    // Whiskers: the means of the two cases' bands. Both reach 0.01 x res =
+    // 0.04 below their mean error; above, 0.02 + 0.01 x lift = 0.03 and
+    // 0.032, mean 0.031 (see `fake_band`).
+    let low = gruneisen["low"].as_f64().unwrap();
+    let high = gruneisen["high"].as_f64().unwrap();
+    assert!((low - (expected - 0.04)).abs() < 1e-12, "{gruneisen}");
+    assert!((high - (expected + 0.031)).abs() < 1e-12, "{gruneisen}");
     // The failed morris (1, 1) dynamic case is listed as failed, not averaged.
     let morris = bar("morris q=(1.0, 1.0)");
     assert_eq!(

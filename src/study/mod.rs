@@ -11,6 +11,7 @@
 pub mod engine;
 pub mod estimate;
 pub mod matrix;
+pub mod probe;
 pub mod runner;
 pub mod select;
 pub mod store;

@@ -3,8 +3,9 @@
 //!
 //! A case is in the table once the study has recorded it (ok or failed);
 //! a case still running or killed half way has no record and is left out.
-//! The numbers come from the case's `run.json` (particles, steps, wall time)
-//! and `post/metrics.json` (errors, fronts), read tolerantly: a missing
+//! The numbers come from the case's `run.json` (particles, steps, wall time),
+//! `post/metrics.json` (errors, error band, fronts) and `probe.csv` (the
+//! pressure noise, see [`super::probe`]), read tolerantly: a missing
 //! number is a missing cell, not an error.
 
 use std::collections::BTreeMap;
@@ -38,6 +39,8 @@ struct ParticleFacts {
 #[serde(default)]
 struct MetricFacts {
     mean_error: Option<f64>,
+    mean_error_low: Option<f64>,
+    mean_error_high: Option<f64>,
     per_time: Vec<TimeFacts>,
 }
 
@@ -78,6 +81,9 @@ fn row(dir: &Path) -> Option<StudyRow> {
         steps: run.steps,
         wall_time_s: run.wall_time_s,
         mean_error: metrics.mean_error,
+        mean_error_low: metrics.mean_error_low,
+        mean_error_high: metrics.mean_error_high,
+        pressure_noise_pa: ok.then(|| super::probe::pressure_noise(dir)).flatten(),
         errors: metrics
             .per_time
             .iter()

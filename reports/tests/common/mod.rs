@@ -74,6 +74,12 @@ pub fn fake_cases() -> Vec<FakeCase> {
     cases
 }
 
+/// How far below and above its mean error a fake case's error band
+/// reaches (fractions): known, so tests can check the Figure 9 whiskers.
+pub fn fake_band(case: &FakeCase) -> (f64, f64) {
+    (0.01 * case.res as f64, 0.02 + 0.01 * case.lift)
+}
+
 /// Mean error of a fake case: known from its id, so tests can check Figure 9.
 pub fn fake_error(case: &FakeCase, k: usize) -> f64 {
     0.1 + 0.5 * (case.lift - 1.0).abs() + 0.01 * k as f64
@@ -168,6 +174,9 @@ pub fn write_synthetic_study(dir: &Path) -> Vec<StudyRow> {
                 steps: 4100,
                 wall_time_s: 9.0,
                 mean_error: None,
+                mean_error_low: None,
+                mean_error_high: None,
+                pressure_noise_pa: None,
                 errors: vec![],
                 fronts: vec![],
                 t_exp: vec![],
@@ -237,6 +246,9 @@ pub fn write_synthetic_study(dir: &Path) -> Vec<StudyRow> {
             steps: 5000,
             wall_time_s: 12.5,
             mean_error: Some(mean_error),
+            mean_error_low: Some(mean_error - fake_band(&case).0),
+            mean_error_high: Some(mean_error + fake_band(&case).1),
+            pressure_noise_pa: None,
             errors,
             fronts,
             t_exp: reference.times(),
