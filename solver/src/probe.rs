@@ -78,6 +78,42 @@ impl Probe {
         }
     }
 
+    /// Takes the samples of a probe file written by [`Probe::write_csv`]
+    /// with times up to `until` (s), replacing the current ones. A line that
+    /// is not two numbers is a [`SolverError::Case`] naming the file and line.
+    pub fn read_samples_until(&mut self, path: &Path, until: f64) -> Result<(), SolverError> {
+        let bad = |message: String| SolverError::Case {
+            path: path.display().to_string(),
+            message,
+        };
+        let text =
+            std::fs::read_to_string(path).map_err(|e| bad(format!("cannot read it: {e}")))?;
+        self.times.clear();
+        self.pressures.clear();
+        for (k, line) in text.lines().enumerate().skip(1) {
+            let fields: Vec<&str> = line.split(',').collect();
+            let parsed = match fields[..] {
+                [t, p] => t
+                    .trim()
+                    .parse::<f64>()
+                    .ok()
+                    .zip(p.trim().parse::<f64>().ok()),
+                _ => None,
+            };
+            let (t, p) = parsed.ok_or_else(|| {
+                bad(format!(
+                    "line {}: expected `time_s,pressure_pa` (two numbers), got {line:?}",
+                    k + 1
+                ))
+            })?;
+            if t <= until {
+                self.times.push(t);
+                self.pressures.push(p);
+            }
+        }
+        Ok(())
+    }
+
     /// Writes the samples to `path` atomically: header `time_s,pressure_pa`,
     /// one row per sample, times and pressures with full precision, `NaN`
     /// where no fluid reached the probe.
@@ -218,6 +254,27 @@ mod tests {
         let p = probe_point(&case);
         assert_eq!(p[0], 0.5);
         assert!((p[1] - 0.01425).abs() < 1e-15);
+    }
+
+    /// What is written reads back (NaN included), cut at the given time;
+    /// a malformed line names its line number.
+    #[test]
+    fn samples_read_back_until_a_time() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join(PROBE_FILE);
+        let mut probe = Probe::new([0.5, 0.01], 1e-4);
+        probe.times = vec![0.0, 1e-4, 2.000_000_1e-4];
+        probe.pressures = vec![1.5, f64::NAN, 0.1 + 0.2];
+        probe.write_csv(&path).unwrap();
+        let mut back = Probe::new([0.5, 0.01], 1e-4);
+        back.read_samples_until(&path, 1.5e-4).unwrap();
+        assert_eq!(back.times, vec![0.0, 1e-4]);
+        assert!(back.pressures[0] == 1.5 && back.pressures[1].is_nan());
+        back.read_samples_until(&path, 1.0).unwrap();
+        assert_eq!(back.pressures[2], 0.1 + 0.2);
+        std::fs::write(&path, "time_s,pressure_pa\n0,1\n0.1;2\n").unwrap();
+        let err = back.read_samples_until(&path, 1.0).unwrap_err().to_string();
+        assert!(err.contains("line 3") && err.contains("probe.csv"), "{err}");
     }
 
     #[test]

@@ -7,10 +7,13 @@ use crate::config::CaseConfig;
 use crate::error::SolverError;
 use crate::geometry::Geometry;
 use crate::output::dump::write_parquet;
-use crate::output::manifest::{DumpEntry, FORMAT_VERSION, ParticleCounts, RunManifest, RunStatus};
+use crate::output::manifest::{
+    DumpEntry, FORMAT_VERSION, ParticleCounts, ProbeEntry, RunManifest, RunStatus,
+};
 use crate::output::vtk::write_vtp;
 use crate::output::{Snapshot, TEMPORARY_PREFIX};
 use crate::particles::kind;
+use crate::probe::{PROBE_FILE, Probe, probe_point};
 use crate::simulation::Simulation;
 
 /// Where a run is, for a progress display.
@@ -137,6 +140,7 @@ fn drive(
     let start = Instant::now();
     let wall = || wall_before + start.elapsed().as_secs_f64();
     let mut checkpoints = Checkpoints::new(case, sim.time(), out_dir);
+    let mut probe = start_probe(case, &sim, out_dir)?;
     let mut last_report = start;
     let report = |sim: &Simulation, progress: &mut dyn ProgressSink| {
         let wall = wall();
@@ -158,9 +162,17 @@ fn drive(
             if due {
                 report(s, progress);
             }
-            checkpoints.after_step(s, index, wall())
+            if let Some(p) = probe.as_mut() {
+                p.sample_if_due(s);
+            }
+            if checkpoints.after_step(s, index, wall())? {
+                // A resumed run continues the probe record from here.
+                write_probe(probe.as_ref(), out_dir)?;
+            }
+            Ok(())
         });
         if let Err(err) = stepped {
+            write_probe(probe.as_ref(), out_dir)?;
             manifest.status = RunStatus::Failed;
             manifest.failure = Some(err.to_string());
             manifest.steps = sim.steps();
@@ -174,6 +186,7 @@ fn drive(
         if case.vtk {
             write_vtp(&out_dir.join(format!("dumps/{index:05}.vtp")), &snapshot)?;
         }
+        write_probe(probe.as_ref(), out_dir)?;
         manifest.dumps.push(entry);
         manifest.steps = sim.steps();
         manifest.wall_time_s = wall();
@@ -232,7 +245,42 @@ fn new_manifest(case: &CaseConfig, sim: &Simulation) -> RunManifest {
         failure: None,
         steps: 0,
         wall_time_s: 0.0,
+        probe: (case.probe_every > 0.0).then(|| {
+            let [x, y] = probe_point(case);
+            ProbeEntry {
+                file: PROBE_FILE.into(),
+                x,
+                y,
+                every: case.probe_every,
+            }
+        }),
     }
+}
+
+/// The probe of a case (none when `probe_every` is 0), sampled at the
+/// simulation's current state: at t = 0 that is the first sample; a resumed
+/// run first takes back the samples of `out_dir/probe.csv` up to its time
+/// (written with every checkpoint), so its record is the uninterrupted one.
+fn start_probe(
+    case: &CaseConfig,
+    sim: &Simulation,
+    out_dir: &Path,
+) -> Result<Option<Probe>, SolverError> {
+    if case.probe_every <= 0.0 {
+        return Ok(None);
+    }
+    let mut probe = Probe::new(probe_point(case), case.probe_every);
+    let path = out_dir.join(PROBE_FILE);
+    if sim.time() > 0.0 && path.is_file() {
+        probe.read_samples_until(&path, sim.time())?;
+    }
+    probe.sample_if_due(sim);
+    Ok(Some(probe))
+}
+
+/// Writes the probe record (if any) to `out_dir/probe.csv`, atomically.
+fn write_probe(probe: Option<&Probe>, out_dir: &Path) -> Result<(), SolverError> {
+    probe.map_or(Ok(()), |p| p.write_csv(&out_dir.join(PROBE_FILE)))
 }
 
 /// The run.json entry of dump `index` at `time`.
@@ -274,21 +322,22 @@ impl<'a> Checkpoints<'a> {
         }
     }
 
-    /// Writes a checkpoint when one is due after a step; `pending_dump` is
-    /// the number of the dump the run is stepping towards.
+    /// Writes a checkpoint when one is due after a step (and says whether
+    /// it did); `pending_dump` is the number of the dump the run is stepping
+    /// towards.
     fn after_step(
         &mut self,
         sim: &Simulation,
         pending_dump: usize,
         wall_time_s: f64,
-    ) -> Result<(), SolverError> {
+    ) -> Result<bool, SolverError> {
         if sim.time() < self.next {
-            return Ok(());
+            return Ok(false);
         }
         sim.checkpoint(self.case, pending_dump, wall_time_s)
             .write(&self.path)?;
         self.plan_after(sim.time());
-        Ok(())
+        Ok(true)
     }
 
     /// Removes the checkpoint of a finished run (nothing is left to resume).

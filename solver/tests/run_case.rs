@@ -94,3 +94,47 @@ fn results_do_not_depend_on_the_thread_count() {
     };
     assert_eq!(run(1), run(2));
 }
+
+/// DBC walls end to end: the dump holds wall and gate particles with their
+/// kinds (counts as in run.json), and the probe file and its run.json entry
+/// are written.
+#[test]
+fn dbc_run_dumps_wall_particles_and_the_probe() {
+    use polars::prelude::*;
+    let dir = tempfile::tempdir().unwrap();
+    let case = CaseConfig {
+        walls: wetbed_solver::WallKind::Dbc,
+        ..small_case()
+    };
+    run_case(&case, dir.path(), &mut NoProgress).unwrap();
+    let m = manifest(dir.path());
+    assert!(
+        m.particles.wall > 0 && m.particles.gate > 0,
+        "{:?}",
+        m.particles
+    );
+    let frame = ParquetReader::new(std::fs::File::open(dir.path().join(&m.dumps[1].file)).unwrap())
+        .finish()
+        .unwrap();
+    let kinds: Vec<Option<u8>> = frame.column("kind").unwrap().u8().unwrap().iter().collect();
+    let count = |k: u8| kinds.iter().filter(|v| **v == Some(k)).count();
+    assert_eq!(
+        (count(0), count(1), count(2)),
+        (m.particles.fluid, m.particles.wall, m.particles.gate)
+    );
+    let probe = m.probe.expect("probe entry");
+    assert_eq!(
+        (probe.file.as_str(), probe.x, probe.every),
+        ("probe.csv", 0.5, 1e-4)
+    );
+    assert!((probe.y - 1.5 * 0.019).abs() < 1e-15);
+    let text = std::fs::read_to_string(dir.path().join("probe.csv")).unwrap();
+    let mut lines = text.lines();
+    assert_eq!(lines.next(), Some("time_s,pressure_pa"));
+    let times: Vec<f64> = lines
+        .map(|l| l.split(',').next().unwrap().parse().unwrap())
+        .collect();
+    assert_eq!(times[0], 0.0);
+    assert!(times.windows(2).all(|w| w[1] > w[0]) && *times.last().unwrap() <= 0.05);
+    assert!(times.len() > 10, "{} samples", times.len());
+}

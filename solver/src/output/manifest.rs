@@ -75,6 +75,24 @@ pub struct RunManifest {
     pub steps: u64,
     /// Wall-clock time so far, s.
     pub wall_time_s: f64,
+    /// The pressure probe's file and where and how often it samples (none
+    /// when the case turns the probe off; absent in older run.json files).
+    #[serde(default)]
+    pub probe: Option<ProbeEntry>,
+}
+
+/// run.json's record of the pressure probe (issue 6).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ProbeEntry {
+    /// Path relative to the run directory (`probe.csv`: `time_s,pressure_pa`).
+    pub file: String,
+    /// Probe position x, m.
+    pub x: f64,
+    /// Probe position y, m.
+    pub y: f64,
+    /// Sampling interval, s (each sample is taken at the first step at or
+    /// after a multiple of it, at that step's time).
+    pub every: f64,
 }
 
 impl RunManifest {
