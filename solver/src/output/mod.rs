@@ -23,8 +23,13 @@ pub fn write_atomically(
 ) -> Result<(), SolverError> {
     let dir = path.parent().filter(|d| !d.as_os_str().is_empty());
     let result = (|| {
-        let tmp = tempfile::Builder::new()
-            .prefix(TEMPORARY_PREFIX)
+        let mut builder = tempfile::Builder::new();
+        builder.prefix(TEMPORARY_PREFIX);
+        // 0o666 less the umask, as File::create gives: tempfile's own 0o600
+        // would hide the results from the rest of a group.
+        #[cfg(unix)]
+        builder.permissions(std::os::unix::fs::PermissionsExt::from_mode(0o666));
+        let tmp = builder
             .tempfile_in(dir.unwrap_or(Path::new(".")))
             .map_err(|e| e.to_string())?;
         let (file, tmp_path) = tmp.into_parts();
@@ -83,5 +88,28 @@ impl Snapshot {
             h: col(&p.h),
             m: col(&p.m),
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A result file gets the permissions of an ordinary new file (umask
+    /// applied), not tempfile's owner-only 0o600.
+    #[cfg(unix)]
+    #[test]
+    fn results_are_readable_like_ordinary_files() {
+        use std::os::unix::fs::PermissionsExt;
+        let dir = tempfile::tempdir().unwrap();
+        let ordinary = dir.path().join("ordinary");
+        std::fs::write(&ordinary, b"x").unwrap();
+        let atomic = dir.path().join("atomic");
+        write_atomically(&atomic, |out| {
+            out.write_all(b"x").map_err(|e| e.to_string())
+        })
+        .unwrap();
+        let mode = |p: &Path| std::fs::metadata(p).unwrap().permissions().mode() & 0o777;
+        assert_eq!(mode(&atomic), mode(&ordinary));
     }
 }
