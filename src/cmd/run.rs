@@ -5,8 +5,8 @@ use std::path::{Path, PathBuf};
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
 use wetbed_solver::{
-    CaseConfig, EosKind, IntegratorKind, Progress, ProgressSink, SmoothingMode, SolverError,
-    WallKind,
+    CaseConfig, DiffusionKind, EosKind, IntegratorKind, KernelKind, Preset, Progress, ProgressSink,
+    SmoothingMode, SolverError, WallKind,
 };
 
 use wetbed_solver::run::{CHECKPOINT_FILE, Checkpoint};
@@ -21,6 +21,8 @@ use crate::exit::{bad_input, blow_up};
   wetbed run --depth 0.038 --res 4 --eos morris --q1 0.1 --q2 0 --c0 12.1 --t-end 0.55 \\
              --at 0.113,0.176,0.238,0.3,0.363,0.425,0.488,0.55 --out runs/d38
   wetbed run --case runs/d38/run.json --res 6 --out runs/d38-res6
+  wetbed run --preset modern --depth 0.038 --res 6 --t-end 0.55 --out runs/modern6
+  wetbed run --walls dbc --density-diffusion fourtakas --shepard 30 --probe 0.5,0.01 --out runs/dbc
   wetbed run --res 10 --checkpoint-every 0.01 --out runs/res10   (killed? then:)
   wetbed run --resume runs/res10")]
 pub struct RunArgs {
@@ -75,6 +77,28 @@ pub struct RunArgs {
     /// Also write each dump as VTK PolyData (.vtp) for ParaView.
     #[arg(long)]
     vtk: bool,
+    /// A named configuration, applied after --case and before the other flags:
+    /// modern = Tait, c0 = 20 sqrt(gH), DBC walls, Fourtakas delta-SPH 0.1, leapfrog, CFL 0.2.
+    #[arg(long, value_name = "modern", value_parser = kebab::<Preset>)]
+    preset: Option<Preset>,
+    /// Smoothing kernel: cubic-spline (the paper's) or wendland-c2.
+    #[arg(long, value_name = "KERNEL", value_parser = kebab::<KernelKind>)]
+    kernel: Option<KernelKind>,
+    /// Density diffusion (delta-SPH) in the continuity equation: none, molteni or fourtakas.
+    #[arg(long, value_name = "MODEL", value_parser = kebab::<DiffusionKind>)]
+    density_diffusion: Option<DiffusionKind>,
+    /// The delta coefficient of --density-diffusion.
+    #[arg(long)]
+    delta: Option<f64>,
+    /// Shepard density filter every N steps (0 = off).
+    #[arg(long, value_name = "N")]
+    shepard: Option<u32>,
+    /// Pressure probe position, m (default x = 0.5, 1.5 d0 above the bed); writes RUN_DIR/probe.csv.
+    #[arg(long, value_name = "X,Y", value_parser = point)]
+    probe: Option<[f64; 2]>,
+    /// Probe sampling interval, s (0 = no probe).
+    #[arg(long, value_name = "SECONDS")]
+    probe_every: Option<f64>,
     /// Write RUN_DIR/checkpoint every SECONDS of simulated time (0 = never), for --resume.
     #[arg(long, value_name = "SECONDS")]
     checkpoint_every: Option<f64>,
@@ -137,6 +161,17 @@ impl RunArgs {
                 *slot = v.clone();
             }
         }
+        if let Some(preset) = self.preset {
+            preset.apply(&mut case);
+        }
+        set(&mut case.kernel, &self.kernel);
+        set(&mut case.density_diffusion, &self.density_diffusion);
+        set(&mut case.delta, &self.delta);
+        set(&mut case.shepard, &self.shepard);
+        if self.probe.is_some() {
+            case.probe = self.probe;
+        }
+        set(&mut case.probe_every, &self.probe_every);
         set(&mut case.depth, &self.depth);
         set(&mut case.res, &self.res);
         if self.dp.is_some() {
@@ -187,6 +222,24 @@ impl RunArgs {
     }
 }
 
+/// A flag value in the case file's spelling (kebab-case, e.g. `wendland-c2`),
+/// read by the case's own serde names so that flag and key never differ.
+fn kebab<T: serde::de::DeserializeOwned>(value: &str) -> Result<T, String> {
+    serde_json::from_value(serde_json::Value::String(value.to_string())).map_err(|e| e.to_string())
+}
+
+/// `X,Y` in metres.
+fn point(value: &str) -> Result<[f64; 2], String> {
+    let parsed: Vec<Option<f64>> = value
+        .split(',')
+        .map(|v| v.trim().parse::<f64>().ok().filter(|v| v.is_finite()))
+        .collect();
+    match parsed[..] {
+        [Some(x), Some(y)] => Ok([x, y]),
+        _ => Err(format!("expected two numbers X,Y in metres, got {value:?}")),
+    }
+}
+
 /// An indicatif bar over simulated time: time, steps/s and ETA.
 struct Bar(ProgressBar);
 
@@ -225,15 +278,9 @@ pub fn execute(args: RunArgs) -> anyhow::Result<()> {
         }
     };
     let d0 = case.d0();
-    let geometry = wetbed_solver::Geometry::dam_break(case.depth);
     eprintln!(
-        "case: depth {} m, d0 = {:.5} m ({} fluid particles, 0 wall, 0 gate), {:?} EOS, c0 = {} m/s, t_end = {} s",
-        case.depth,
-        d0,
-        geometry.lattice(d0).len(),
-        case.eos,
-        case.c0,
-        case.t_end
+        "case: depth {} m, d0 = {:.5} m, {:?} EOS, c0 = {} m/s, {:?} walls, t_end = {} s",
+        case.depth, d0, case.eos, case.c0, case.walls, case.t_end
     );
     let bar = if args.quiet {
         ProgressBar::hidden()
