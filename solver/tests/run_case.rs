@@ -64,35 +64,46 @@ fn blow_up_names_step_and_particle_and_keeps_dumps() {
     assert!(dir.path().join("dumps/00000.parquet").is_file());
 }
 
-/// Bit-identical state after 100 steps with 1 and 2 rayon threads.
+/// Bit-identical state after 100 steps with 1 and 2 rayon threads, for the
+/// paper's models and for the ones beyond it (DBC walls, Wendland C2,
+/// Fourtakas delta-SPH, Shepard filter every 10 steps).
 #[test]
 fn results_do_not_depend_on_the_thread_count() {
-    let case = CaseConfig {
+    let paper = CaseConfig {
         res: 4,
         ..small_case()
     };
-    let run = |threads: usize| {
-        let pool = rayon::ThreadPoolBuilder::new()
-            .num_threads(threads)
-            .build()
-            .unwrap();
-        pool.install(|| {
-            let mut sim = Simulation::new(&case, &Geometry::dam_break(case.depth)).unwrap();
-            for _ in 0..100 {
-                sim.step(f64::INFINITY).unwrap();
-            }
-            let p = sim.particles();
-            (
-                p.id.clone(),
-                p.x.clone(),
-                p.y.clone(),
-                p.vx.clone(),
-                p.rho.clone(),
-                sim.time(),
-            )
-        })
+    let beyond = CaseConfig {
+        walls: wetbed_solver::WallKind::Dbc,
+        kernel: wetbed_solver::KernelKind::WendlandC2,
+        density_diffusion: wetbed_solver::DiffusionKind::Fourtakas,
+        shepard: 10,
+        ..paper.clone()
     };
-    assert_eq!(run(1), run(2));
+    for case in [paper, beyond] {
+        let run = |threads: usize| {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap();
+            pool.install(|| {
+                let mut sim = Simulation::new(&case, &Geometry::dam_break(case.depth)).unwrap();
+                for _ in 0..100 {
+                    sim.step(f64::INFINITY).unwrap();
+                }
+                let p = sim.particles();
+                (
+                    p.id.clone(),
+                    p.x.clone(),
+                    p.y.clone(),
+                    p.vx.clone(),
+                    p.rho.clone(),
+                    sim.time(),
+                )
+            })
+        };
+        assert_eq!(run(1), run(2), "{case:?}");
+    }
 }
 
 /// DBC walls end to end: the dump holds wall and gate particles with their

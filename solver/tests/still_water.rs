@@ -1,13 +1,13 @@
 //! Still water: a 0.15 m column at rest in a closed box stays at rest,
 //! inside the box, with its mass and particle count unchanged and a
 //! hydrostatic load on the bed (SPEC "must show" 1; issue 6 for the DBC
-//! walls). One mechanism, [`still_water`], parameterised by the wall model,
-//! the integrator and the density diffusion.
+//! walls). One mechanism, [`still_water`], parameterised by the models
+//! (wall model, integrator, density diffusion, kernel, Shepard filter).
 
 use wetbed_solver::constants::{GRAVITY, RHO0};
 use wetbed_solver::particles::kind;
 use wetbed_solver::{
-    CaseConfig, DiffusionKind, EosKind, Geometry, IntegratorKind, Simulation, WallKind,
+    CaseConfig, DiffusionKind, EosKind, Geometry, IntegratorKind, KernelKind, Simulation, WallKind,
 };
 
 /// Column height H, m.
@@ -29,24 +29,43 @@ struct BedPressures {
     contact_load: f64,
 }
 
+/// The models of a still-water run (the rest of its case is fixed).
+#[derive(Debug, Clone, Copy)]
+struct Models {
+    walls: WallKind,
+    integrator: IntegratorKind,
+    density_diffusion: DiffusionKind,
+    kernel: KernelKind,
+    shepard: u32,
+}
+
+/// Plain models with the given walls and integrator.
+fn models(walls: WallKind, integrator: IntegratorKind) -> Models {
+    Models {
+        walls,
+        integrator,
+        density_diffusion: DiffusionKind::None,
+        kernel: KernelKind::CubicSpline,
+        shepard: 0,
+    }
+}
+
 /// Runs the column for 0.5 s with d0 = H/30 and the reduced c0 = 10 sqrt(g H),
 /// checks rest (max speed below 0.05 sqrt(g H)), containment (every fluid
 /// particle inside the box), mass and count, and returns the bed pressures
 /// averaged over the last 0.1 s (two acoustic periods 4 H / c0 of the
 /// column: the weak viscosity q1 = 0.1 leaves the start-up oscillation of a
 /// few percent undamped at any instant).
-fn still_water(
-    walls: WallKind,
-    integrator: IntegratorKind,
-    density_diffusion: DiffusionKind,
-) -> BedPressures {
+fn still_water(m: Models) -> BedPressures {
     let d0 = H / 30.0;
     let case = CaseConfig {
         eos: EosKind::Tait,
         c0: 10.0 * (GRAVITY * H).sqrt(),
-        walls,
-        integrator,
-        density_diffusion,
+        walls: m.walls,
+        integrator: m.integrator,
+        density_diffusion: m.density_diffusion,
+        kernel: m.kernel,
+        shepard: m.shepard,
         t_end: 0.5,
         dp: Some(d0),
         ..CaseConfig::default()
@@ -89,7 +108,7 @@ fn still_water(
         );
     }
     eprintln!(
-        "{walls:?} {integrator:?} {density_diffusion:?}: bottom row {bottom_row:.1} Pa, bed probe {probe:.1} Pa, \
+        "{m:?}: bottom row {bottom_row:.1} Pa, bed probe {probe:.1} Pa, \
          contact load {contact_load:.1} Pa, rho0 g H = {HYDROSTATIC:.1} Pa, max speed {speed_max:.4} m/s"
     );
     BedPressures {
@@ -144,21 +163,13 @@ fn within_5_percent(what: &str, value: f64) {
 /// bed reads) is hydrostatic within 5 %.
 #[test]
 fn still_water_penalty_symplectic_euler() {
-    let bed = still_water(
-        WallKind::Penalty,
-        IntegratorKind::SymplecticEuler,
-        DiffusionKind::None,
-    );
+    let bed = still_water(models(WallKind::Penalty, IntegratorKind::SymplecticEuler));
     within_5_percent("bed contact load", bed.contact_load);
 }
 
 #[test]
 fn still_water_penalty_leapfrog() {
-    let bed = still_water(
-        WallKind::Penalty,
-        IntegratorKind::Leapfrog,
-        DiffusionKind::None,
-    );
+    let bed = still_water(models(WallKind::Penalty, IntegratorKind::Leapfrog));
     within_5_percent("bed contact load", bed.contact_load);
 }
 
@@ -166,18 +177,14 @@ fn still_water_penalty_leapfrog() {
 /// interpolated pressure at the bed are hydrostatic within 5 %.
 #[test]
 fn still_water_dbc_symplectic_euler() {
-    let bed = still_water(
-        WallKind::Dbc,
-        IntegratorKind::SymplecticEuler,
-        DiffusionKind::None,
-    );
+    let bed = still_water(models(WallKind::Dbc, IntegratorKind::SymplecticEuler));
     within_5_percent("bottom-row pressure", bed.bottom_row);
     within_5_percent("bed probe pressure", bed.probe);
 }
 
 #[test]
 fn still_water_dbc_leapfrog() {
-    let bed = still_water(WallKind::Dbc, IntegratorKind::Leapfrog, DiffusionKind::None);
+    let bed = still_water(models(WallKind::Dbc, IntegratorKind::Leapfrog));
     within_5_percent("bottom-row pressure", bed.bottom_row);
     within_5_percent("bed probe pressure", bed.probe);
 }
@@ -190,11 +197,7 @@ fn still_water_dbc_leapfrog() {
 #[test]
 #[ignore = "penalty walls overestimate the bottom-row pressure by ~25 %; see the doc comment"]
 fn still_water_penalty_bottom_pressure_is_hydrostatic() {
-    let bed = still_water(
-        WallKind::Penalty,
-        IntegratorKind::SymplecticEuler,
-        DiffusionKind::None,
-    );
+    let bed = still_water(models(WallKind::Penalty, IntegratorKind::SymplecticEuler));
     within_5_percent("bottom-row pressure", bed.bottom_row);
 }
 
@@ -207,22 +210,33 @@ fn still_water_penalty_bottom_pressure_is_hydrostatic() {
 /// at least 3 % below it.
 #[test]
 fn still_water_dbc_fourtakas_stays_hydrostatic_where_molteni_drifts() {
-    let fourtakas = still_water(
-        WallKind::Dbc,
-        IntegratorKind::Leapfrog,
-        DiffusionKind::Fourtakas,
-    );
+    let fourtakas = still_water(Models {
+        density_diffusion: DiffusionKind::Fourtakas,
+        ..models(WallKind::Dbc, IntegratorKind::Leapfrog)
+    });
     within_5_percent("bottom-row pressure", fourtakas.bottom_row);
     within_5_percent("bed probe pressure", fourtakas.probe);
-    let molteni = still_water(
-        WallKind::Dbc,
-        IntegratorKind::Leapfrog,
-        DiffusionKind::Molteni,
-    );
+    let molteni = still_water(Models {
+        density_diffusion: DiffusionKind::Molteni,
+        ..models(WallKind::Dbc, IntegratorKind::Leapfrog)
+    });
     assert!(
         molteni.bottom_row < 0.97 * fourtakas.bottom_row,
         "Molteni {:.1} Pa vs Fourtakas {:.1} Pa",
         molteni.bottom_row,
         fourtakas.bottom_row
     );
+}
+
+/// The Wendland C2 kernel with the Shepard filter every 30 steps on the DBC
+/// column: at rest, bed pressures within 5 %.
+#[test]
+fn still_water_dbc_wendland_shepard() {
+    let bed = still_water(Models {
+        kernel: KernelKind::WendlandC2,
+        shepard: 30,
+        ..models(WallKind::Dbc, IntegratorKind::Leapfrog)
+    });
+    within_5_percent("bottom-row pressure", bed.bottom_row);
+    within_5_percent("bed probe pressure", bed.probe);
 }
