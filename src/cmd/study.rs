@@ -89,6 +89,10 @@ pub fn execute(args: StudyArgs) -> anyhow::Result<()> {
         // The ids alone on stdout (scripts read them); the costs for people.
         let costs = study::estimate::cost_table(&selection.cases).map_err(bad_input)?;
         eprint!("{costs}");
+        eprint!(
+            "{}",
+            study::disk::dry_run_line(&selection, args.out.as_deref())?
+        );
         return Ok(());
     }
     let out = args

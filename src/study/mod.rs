@@ -8,6 +8,7 @@
 //! [`runner::Engine`]. No physics and no geometry here: the solver and the
 //! post-processor do the work.
 
+pub mod disk;
 pub mod engine;
 pub mod estimate;
 pub mod matrix;
@@ -182,6 +183,9 @@ pub fn run(
     }
     let engine = WetbedEngine::new(selection.post.clone(), &selection.matrix).map_err(bad_input)?;
     let study = StudyDir::new(out);
+    // Refuse before anything is written when the results cannot fit.
+    let need = disk::estimate_study(Some(&study), selection, &engine, retry_failed)?;
+    disk::ensure_room(out, &need).map_err(bad_input)?;
     study
         .prepare()
         .with_context(|| format!("cannot prepare the study directory {}", out.display()))?;

@@ -246,6 +246,37 @@ fn bar_style(template: &str) -> ProgressStyle {
         .progress_chars("=> ")
 }
 
+/// What the study must do for a case, with the keys its record is written with.
+pub struct Planned {
+    /// The canonical case configuration.
+    pub canonical: Value,
+    /// The post-processing options.
+    pub post_key: Value,
+    /// What is left to do.
+    pub plan: CasePlan,
+}
+
+/// Decides what is left to do for `case` from what is on disk.
+pub fn plan(
+    study: &StudyDir,
+    case: &Case,
+    engine: &dyn Engine,
+    retry_failed: bool,
+) -> anyhow::Result<Planned> {
+    let canonical = engine
+        .canonical_case(&Value::Object(case.params.clone()))
+        .map_err(|e| anyhow::anyhow!("case {}: {e}", case.id))?;
+    let post_key = engine.post_key();
+    let stored = |v: &Value| engine.canonical_case(v).ok();
+    let dir = study.case_dir(&case.id);
+    let plan = plan_case(&dir, &canonical, &post_key, &stored, retry_failed);
+    Ok(Planned {
+        canonical,
+        post_key,
+        plan,
+    })
+}
+
 /// Brings one case to completion (or to a recorded failure).
 fn complete_case(
     study: &StudyDir,
@@ -261,12 +292,12 @@ fn complete_case(
         status,
         failure,
     };
-    let canonical = engine
-        .canonical_case(&Value::Object(case.params.clone()))
-        .map_err(|e| anyhow::anyhow!("case {}: {e}", case.id))?;
-    let post_key = engine.post_key();
-    let stored = |v: &Value| engine.canonical_case(v).ok();
-    let action = match plan_case(&dir, &canonical, &post_key, &stored, retry_failed) {
+    let Planned {
+        canonical,
+        post_key,
+        plan,
+    } = plan(study, case, engine, retry_failed)?;
+    let action = match plan {
         CasePlan::Done => return Ok(outcome(Action::Skipped, CaseStatus::Ok, None)),
         CasePlan::KnownFailure(why) => {
             return Ok(outcome(

@@ -1,0 +1,143 @@
+//! Disk room (issue 7, item 6): `wetbed study` estimates what its
+//! unfinished cases will write and refuses to start, with the estimate and
+//! exit code 2, when the output disk has less room than that plus 10 %;
+//! `--dry-run` prints the estimate. The free space is faked with
+//! `WETBED_FAKE_FREE_BYTES` (src/study/disk.rs, README "Reliability").
+//!
+//! The estimate of the matrix below, by hand: each case dumps at t = 0, at
+//! the two reference times minus the shift (0.113, 0.176 s) and at t_end
+//! 0.18 s, 4 dumps of 711 particles at 69 B per row, plus 64 KiB of small
+//! files: 4 x 711 x 69 + 65,536 = 261,772 B; post-processing 2 times x
+//! 2.5 MB = 5,000,000 B. One case needs 5,261,772 B, with the margin
+//! ceil(1.1 x 5,261,772) = 5,787,950 B; four cases 21,047,088 B (21.0 MB),
+//! 23.2 MB with the margin.
+
+use std::path::Path;
+use std::process::{Command, Output};
+
+const MATRIX: &str = r#"
+description = "disk estimate"
+reference = "stoker:0.156,0.219"
+shift = 0.043
+
+[fixed]
+depth = 0.038
+res = 3
+c0 = 12.1
+t_end = 0.18
+dump_every = 0.0
+
+[[axis]]
+name = "eos"
+values = ["morris", "linear-polynomial"]
+
+[[axis]]
+name = "q"
+prefix = "q"
+values = [{ q1 = 0.1, q2 = 0.0 }, { q1 = 1.0, q2 = 1.0 }]
+"#;
+
+/// One case of the four.
+const ONE_CASE: &str = "eos=morris,q=q0.1-0";
+
+fn study(dir: &Path, free: Option<u64>, extra: &[&str]) -> Output {
+    let mut cmd = Command::new(env!("CARGO_BIN_EXE_wetbed"));
+    cmd.current_dir(dir)
+        .args([
+            "study",
+            "--jobs",
+            "1",
+            "--matrix",
+            "matrix.toml",
+            "--out",
+            "s",
+        ])
+        .args(extra)
+        .env_remove("WETBED_FAKE_FREE_BYTES");
+    if let Some(bytes) = free {
+        cmd.env("WETBED_FAKE_FREE_BYTES", bytes.to_string());
+    }
+    cmd.output().unwrap()
+}
+
+fn setup() -> tempfile::TempDir {
+    let tmp = tempfile::tempdir().unwrap();
+    std::fs::write(tmp.path().join("matrix.toml"), MATRIX).unwrap();
+    tmp
+}
+
+fn stderr(out: &Output) -> String {
+    String::from_utf8_lossy(&out.stderr).into_owned()
+}
+
+#[test]
+fn dry_run_prints_the_estimate_and_the_room() {
+    let tmp = setup();
+    let out = study(tmp.path(), Some(50_000_000), &["--dry-run"]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    assert_eq!(String::from_utf8_lossy(&out.stdout).lines().count(), 4);
+    let text = stderr(&out);
+    assert!(
+        text.contains(
+            "disk: about 21.0 MB for 4 case(s) not yet complete: runs 1.05 MB, post-processing 20.0 MB; \
+             s has 50.0 MB free, 23.2 MB needed with the 10 % margin"
+        ),
+        "{text}"
+    );
+}
+
+#[test]
+fn too_little_room_is_refused_with_the_estimate_and_nothing_is_written() {
+    let tmp = setup();
+    let out = study(tmp.path(), Some(1000), &[]);
+    assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
+    let text = stderr(&out);
+    assert_eq!(text.trim_end().lines().count(), 1, "{text}");
+    for part in [
+        "s: not enough free disk space",
+        "needs about 21.0 MB (4 case(s) not yet complete: runs 1.05 MB, post-processing 20.0 MB)",
+        "plus a 10 % margin, 23.2 MB in all",
+        "the disk has 1.00 kB free",
+    ] {
+        assert!(text.contains(part), "{part:?} missing from {text}");
+    }
+    assert!(
+        !tmp.path().join("s").exists(),
+        "the refused study wrote its directory"
+    );
+}
+
+#[test]
+fn the_margin_is_exact_and_complete_cases_need_nothing() {
+    let tmp = setup();
+    let filter = ["--filter", ONE_CASE];
+    let out = study(tmp.path(), Some(5_787_949), &filter);
+    assert_eq!(
+        out.status.code(),
+        Some(2),
+        "one byte short: {}",
+        stderr(&out)
+    );
+    let out = study(tmp.path(), Some(5_787_950), &filter);
+    assert!(out.status.success(), "just enough: {}", stderr(&out));
+    // Done: rerunning it needs no room at all.
+    let out = study(tmp.path(), Some(0), &filter);
+    assert!(out.status.success(), "nothing to write: {}", stderr(&out));
+}
+
+#[test]
+fn a_malformed_fake_is_bad_input() {
+    let tmp = setup();
+    let mut cmd = Command::new(env!("CARGO_BIN_EXE_wetbed"));
+    let out = cmd
+        .current_dir(tmp.path())
+        .args(["study", "--matrix", "matrix.toml", "--out", "s"])
+        .env("WETBED_FAKE_FREE_BYTES", "lots")
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(
+        stderr(&out)
+            .contains("WETBED_FAKE_FREE_BYTES = \"lots\": expected a whole number of bytes")
+    );
+}
