@@ -688,3 +688,125 @@ fn matrix_rejected_before_the_study_directory_is_touched() {
     assert_bad_input(&out, &file, None);
     assert!(files_under(&study).is_empty(), "{:?}", files_under(&study));
 }
+
+// ---- wetbed run --resume: checkpoints and run directories ----
+
+/// A finished run of 0.05 s with checkpoints on (deleted at its end).
+fn run_with_checkpoint(dir: &Path) -> PathBuf {
+    let run = dir.join("run");
+    let out = output(
+        wetbed(&[
+            "run",
+            "--quiet",
+            "--depth",
+            "0.038",
+            "--res",
+            "2",
+            "--eos",
+            "morris",
+            "--c0",
+            "12.1",
+            "--t-end",
+            "0.05",
+            "--dump-every",
+            "0",
+            "--checkpoint-every",
+            "0.01",
+        ])
+        .arg("--out")
+        .arg(&run),
+    );
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(
+        !run.join("checkpoint").exists(),
+        "a finished run deletes its checkpoint"
+    );
+    run
+}
+
+/// A real checkpoint: a res-4 run in `dir/killed`, killed as soon as its
+/// first checkpoint is there (renamed into place, so whole).
+fn checkpoint_bytes(dir: &Path) -> Vec<u8> {
+    let run = dir.join("killed");
+    let mut child = wetbed(&[
+        "run",
+        "--quiet",
+        "--depth",
+        "0.038",
+        "--res",
+        "4",
+        "--eos",
+        "morris",
+        "--c0",
+        "12.1",
+        "--t-end",
+        "0.55",
+        "--checkpoint-every",
+        "0.01",
+    ])
+    .arg("--out")
+    .arg(&run)
+    .stderr(std::process::Stdio::null())
+    .spawn()
+    .unwrap();
+    let path = run.join("checkpoint");
+    while !path.exists() {
+        assert!(
+            child.try_wait().unwrap().is_none(),
+            "ended before its first checkpoint"
+        );
+        std::thread::sleep(std::time::Duration::from_millis(2));
+    }
+    child.kill().unwrap();
+    child.wait().unwrap();
+    std::fs::read(&path).unwrap()
+}
+
+#[test]
+fn resume_with_a_corrupted_checkpoint_names_it() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut bytes = checkpoint_bytes(dir.path());
+    let run = dir.path().join("killed");
+    let path = run.join("checkpoint");
+    let middle = bytes.len() / 2;
+    bytes[middle] ^= 1;
+    std::fs::write(&path, &bytes).unwrap();
+    let out = output(wetbed(&["run", "--quiet", "--resume"]).arg(&run));
+    assert_bad_input(&out, &path, Some("checksum mismatch"));
+    std::fs::write(&path, &bytes[..bytes.len() / 3]).unwrap();
+    let out = output(wetbed(&["run", "--quiet", "--resume"]).arg(&run));
+    assert_bad_input(&out, &path, Some("truncated"));
+    std::fs::write(&path, b"").unwrap();
+    let out = output(wetbed(&["run", "--quiet", "--resume"]).arg(&run));
+    assert_bad_input(&out, &path, Some("not a wetbed checkpoint"));
+}
+
+#[test]
+fn resume_refuses_flags_that_change_the_case() {
+    let dir = tempfile::tempdir().unwrap();
+    checkpoint_bytes(dir.path());
+    let run = dir.path().join("killed");
+    let out = output(wetbed(&["run", "--quiet", "--res", "5", "--resume"]).arg(&run));
+    assert_bad_input(&out, &run, Some("drop the flags that change it"));
+    let out = output(wetbed(&["run", "--quiet", "--out", "x", "--resume"]).arg(&run));
+    assert_eq!(out.status.code(), Some(2), "--out and --resume together");
+}
+
+#[test]
+fn resume_of_an_empty_directory_is_bad_input_and_of_a_finished_run_does_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = output(wetbed(&["run", "--resume"]).arg(dir.path()));
+    assert_bad_input(&out, dir.path(), Some("nothing to resume"));
+    let run = run_with_checkpoint(dir.path());
+    let before = std::fs::read(run.join("run.json")).unwrap();
+    let out = output(wetbed(&["run", "--resume"]).arg(&run));
+    assert!(out.status.success());
+    assert!(
+        String::from_utf8_lossy(&out.stdout).contains("the run is finished; nothing to resume")
+    );
+    assert_eq!(std::fs::read(run.join("run.json")).unwrap(), before);
+}

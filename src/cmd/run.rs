@@ -328,26 +328,26 @@ pub fn execute(args: RunArgs) -> anyhow::Result<()> {
 fn resumed_case(args: &RunArgs, dir: &Path) -> anyhow::Result<Option<(CaseConfig, Start)>> {
     let checkpoint = dir.join(CHECKPOINT_FILE);
     let run_json = dir.join("run.json");
-    let (case, start) = if checkpoint.exists() {
+    let (case, start, note) = if checkpoint.exists() {
         let saved = Checkpoint::read(&checkpoint).map_err(bad_input)?;
-        eprintln!(
+        let note = format!(
             "resuming {} from its checkpoint at t = {} s ({} dumps written)",
             dir.display(),
             saved.time,
             saved.dumps_written
         );
-        (saved.case, Start::Resume)
+        (saved.case, Start::Resume, note)
     } else if run_json.is_file() {
         let case = CaseConfig::from_path(&run_json).map_err(bad_input)?;
         if run_status(&run_json).as_deref() == Some("finished") {
             println!("{}: the run is finished; nothing to resume", dir.display());
             return Ok(None);
         }
-        eprintln!(
+        let note = format!(
             "{}: no checkpoint (yet); the run starts again from t = 0",
             dir.display()
         );
-        (case, Start::Fresh)
+        (case, Start::Fresh, note)
     } else {
         return Err(bad_input(format!(
             "{}: no checkpoint and no run.json: nothing to resume (start runs with --checkpoint-every to make them resumable)",
@@ -362,6 +362,7 @@ fn resumed_case(args: &RunArgs, dir: &Path) -> anyhow::Result<Option<(CaseConfig
             run_json.display()
         )));
     }
+    eprintln!("{note}");
     Ok(Some((case, start)))
 }
 
