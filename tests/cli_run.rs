@@ -53,11 +53,12 @@ fn bad_input_exits_2_with_a_message() {
         .unwrap();
     assert_eq!(output.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&output.stderr).contains("cfl"));
+    // An unknown model names the ones there are (DBC walls exist since issue 6).
     let output = wetbed()
-        .args(["run", "--quiet", "--walls", "dbc", "--out"])
+        .args(["run", "--quiet", "--kernel", "quintic", "--out"])
         .arg(dir.path())
         .output()
         .unwrap();
     assert_eq!(output.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&output.stderr).contains("issue 6"));
+    assert!(String::from_utf8_lossy(&output.stderr).contains("wendland-c2"));
 }
