@@ -6,11 +6,13 @@ use serde::Serialize;
 use wetbed_reference::{DEFAULT_FRONT_THRESHOLD, G, Stoker, X_GATE, front_position};
 
 use crate::ReportError;
+use crate::convergence::{ConvergenceNumbers, Series};
 use crate::figure::{
     Bar, BarGroup, BarPanel, FieldPanel, Figure, Layer, Panel, SCALE_BAR_WIDTH,
     SeriesLabelPosition, XyPanel, color_for,
 };
-use crate::inputs::{read_dummies, read_grid, read_streamlines, read_surface};
+use crate::inputs::{read_dummies, read_grid, read_probe, read_streamlines, read_surface};
+use crate::noise::NoiseGroup;
 use crate::study::{Case, PAIR_PARAMS, RESOLUTION_PARAM, Study};
 
 /// Grey of the experiment, as in the paper's Figures 5-8.
@@ -76,6 +78,12 @@ pub enum FigureKind {
     FrontTime,
     /// One case's surfaces.
     Case,
+    /// Mean error and front position against d0.
+    Convergence,
+    /// Pressure at the probe against time.
+    PressureProbe,
+    /// The pressure noise measure per case.
+    PressureNoise,
 }
 
 /// A figure ready to draw, with what the page says about it.
@@ -650,6 +658,314 @@ pub fn front_time_figure(study: &Study) -> BuiltFigure {
             study.shift
         ),
     }
+}
+
+/// Series per convergence figure: the palette's colours, each used once.
+const SERIES_PER_FIGURE: usize = 8;
+
+/// Metres to millimetres, for d0 axes.
+const MM_PER_M: f64 = 1000.0;
+
+/// The convergence figures: per group of up to [`SERIES_PER_FIGURE`]
+/// configurations, the mean error and the front position against d0, and
+/// the successive differences of the mean error on log-log axes (their
+/// slope is the observed order; the error itself tends to the model's
+/// error, not to zero, so it is drawn on linear axes).
+pub fn convergence_figures(study: &Study, numbers: &ConvergenceNumbers) -> Vec<BuiltFigure> {
+    let experiment_front = numbers.front_time.and_then(|k| {
+        let reference = study.reference.as_ref()?;
+        reference
+            .profiles
+            .get(k)?
+            .front(reference.depth, DEFAULT_FRONT_THRESHOLD)
+    });
+    let chunks: Vec<&[Series]> = numbers.series.chunks(SERIES_PER_FIGURE).collect();
+    chunks
+        .iter()
+        .enumerate()
+        .map(|(n, chunk)| {
+            let stem = if chunks.len() == 1 {
+                "convergence".to_owned()
+            } else {
+                format!("convergence_{}", n + 1)
+            };
+            convergence_figure(&stem, chunk, numbers.front_t_exp, experiment_front)
+        })
+        .collect()
+}
+
+/// A line with markers per series: `points` gives its (x, y), `label`
+/// its legend entry (empty: none).
+fn series_layers(
+    chunk: &[Series],
+    points: impl Fn(&Series) -> Vec<(f64, f64)>,
+    label: impl Fn(&Series) -> String,
+) -> Vec<Layer> {
+    let labels: Vec<String> = chunk.iter().map(|s| s.label.clone()).collect();
+    let mut layers = Vec::new();
+    for series in chunk {
+        let color = color_for(&series.label, &labels);
+        let line: Vec<(f64, f64)> = points(series)
+            .into_iter()
+            .filter(|(x, y)| x.is_finite() && y.is_finite())
+            .collect();
+        layers.push(Layer::Lines {
+            label: label(series),
+            lines: vec![line.clone()],
+            color,
+            width: 2,
+        });
+        layers.push(Layer::Markers {
+            label: String::new(),
+            points: line,
+            color,
+            radius: 4,
+        });
+    }
+    layers
+}
+
+/// One convergence figure for a group of series.
+fn convergence_figure(
+    stem: &str,
+    chunk: &[Series],
+    front_t_exp: Option<f64>,
+    experiment_front: Option<f64>,
+) -> BuiltFigure {
+    let mm = |s: &Series| s.d0.iter().map(|d| d * MM_PER_M).collect::<Vec<f64>>();
+    let errors = series_layers(
+        chunk,
+        |s| {
+            mm(s)
+                .into_iter()
+                .zip(s.mean_error.iter().map(|e| 100.0 * e))
+                .collect()
+        },
+        |s| format!("{}: {}", s.label, s.error_order.describe()),
+    );
+    let mut fronts = series_layers(
+        chunk,
+        |s| mm(s).into_iter().zip(s.front.iter().copied()).collect(),
+        |s| format!("{}: {}", s.label, s.front_order.describe()),
+    );
+    if let Some(x) = experiment_front {
+        let d0s: Vec<f64> = chunk.iter().flat_map(mm).collect();
+        let (lo, hi) = d0s
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &d| {
+                (a.min(d), b.max(d))
+            });
+        fronts.push(Layer::Lines {
+            label: "experiment".to_owned(),
+            lines: vec![vec![(lo, x), (hi, x)]],
+            color: EXPERIMENT_GREY,
+            width: 3,
+        });
+    }
+    let differences = series_layers(
+        chunk,
+        |s| {
+            s.d0.windows(2)
+                .zip(s.mean_error.windows(2))
+                .map(|(d, e)| ((d[0] * d[1]).sqrt().log10(), (e[0] - e[1]).abs().log10()))
+                .collect()
+        },
+        |_| String::new(),
+    );
+    // A slope needs two differences, i.e. three resolutions.
+    let three_resolutions = chunk.iter().any(|s| s.d0.len() >= 3);
+    let at = front_t_exp.map_or(String::new(), |t| format!(" at t_exp = {t:.3} s"));
+    let xy = |caption: String, x_label: &str, y_label: String, layers: Vec<Layer>, legend: bool| {
+        Panel::Xy(XyPanel {
+            caption,
+            x_label: x_label.to_owned(),
+            y_label,
+            x_range: None,
+            y_range: None,
+            layers,
+            legend: legend.then_some(SeriesLabelPosition::UpperLeft),
+            right_gutter: 0,
+        })
+    };
+    BuiltFigure {
+        figure: Figure {
+            stem: file_stem(stem),
+            title: "Convergence with resolution: mean error and front position against d0"
+                .to_owned(),
+            panels: [
+                xy(
+                    "mean error (legend: observed order from the three finest)".to_owned(),
+                    "particle spacing d0 (mm)",
+                    "mean error (%)".to_owned(),
+                    errors,
+                    true,
+                ),
+                xy(
+                    format!("front position{at} (legend: observed order)"),
+                    "particle spacing d0 (mm)",
+                    "front position x (m)".to_owned(),
+                    fronts,
+                    true,
+                ),
+            ]
+            .into_iter()
+            .chain(three_resolutions.then(|| {
+                xy(
+                    "successive differences of the mean error, log-log (slope: order)".to_owned(),
+                    "log10 of the pair's mean d0 (m)",
+                    "log10 |change of the mean error|".to_owned(),
+                    differences,
+                    false,
+                )
+            }))
+            .collect(),
+            columns: 1,
+            panel_size: (1300, 480),
+        },
+        kind: FigureKind::Convergence,
+        case_id: None,
+        caption: format!(
+            "Each line is one configuration (the cases that differ only in resolution). Observed order p from the three finest d0 (Richardson, with the unequal-ratio form of Celik et al. 2008); \"not converging\" where the differences change sign or grow as d0 shrinks. Front: the most downstream x {:.0} cm above the bed depth{at}; grey: the experiment's.",
+            100.0 * DEFAULT_FRONT_THRESHOLD
+        ),
+    }
+}
+
+/// Points drawn per probe signal: a longer record is cut into this many
+/// buckets and each drawn by its lowest and highest sample, in time order,
+/// so the envelope of the oscillations survives.
+const PROBE_POINTS: usize = 1500;
+
+/// The samples of a signal reduced to at most 2 x [`PROBE_POINTS`] points
+/// that keep each bucket's extremes (NaN samples, no fluid, are dropped).
+fn envelope(times: &[f64], values: &[f64]) -> Vec<(f64, f64)> {
+    let samples: Vec<(f64, f64)> = times
+        .iter()
+        .copied()
+        .zip(values.iter().copied())
+        .filter(|(t, v)| t.is_finite() && v.is_finite())
+        .collect();
+    if samples.len() <= 2 * PROBE_POINTS {
+        return samples;
+    }
+    let per_bucket = samples.len().div_ceil(PROBE_POINTS);
+    let mut out = Vec::with_capacity(2 * PROBE_POINTS);
+    for bucket in samples.chunks(per_bucket) {
+        let by_value = |a: &&(f64, f64), b: &&(f64, f64)| a.1.total_cmp(&b.1);
+        let lo = bucket.iter().min_by(by_value).expect("non-empty bucket");
+        let hi = bucket.iter().max_by(by_value).expect("non-empty bucket");
+        let (first, second) = if lo.0 <= hi.0 { (lo, hi) } else { (hi, lo) };
+        out.extend([*first, *second]);
+    }
+    out
+}
+
+/// The pressure at the probe against time, one panel per noise group: the
+/// signal of the group's representative case (its finest resolution, then
+/// the lowest mean error). `None` when no case has a probe file.
+pub fn probe_figure(
+    study: &Study,
+    groups: &[NoiseGroup],
+) -> Result<Option<BuiltFigure>, ReportError> {
+    let mut panels = Vec::new();
+    for group in groups {
+        let members: Vec<&Case> = group.cases.iter().filter_map(|id| study.case(id)).collect();
+        let finest = |c: &&Case| crate::convergence::case_d0(c).unwrap_or(f64::INFINITY);
+        let Some(case) = members
+            .iter()
+            .min_by(|a, b| {
+                finest(a).total_cmp(&finest(b)).then(
+                    a.mean_error()
+                        .unwrap_or(f64::INFINITY)
+                        .total_cmp(&b.mean_error().unwrap_or(f64::INFINITY)),
+                )
+            })
+            .copied()
+        else {
+            continue;
+        };
+        let case_dir = case.post_dir.parent().unwrap_or(&case.post_dir);
+        let Some((times, pressures)) = read_probe(case_dir)? else {
+            continue;
+        };
+        let kpa: Vec<f64> = pressures.iter().map(|p| p / 1000.0).collect();
+        panels.push(Panel::Xy(XyPanel {
+            caption: format!(
+                "{}: {} (noise {:.3} kPa)",
+                group.label,
+                case.row.case_id,
+                case.row.pressure_noise_pa.unwrap_or(f64::NAN) / 1000.0
+            ),
+            x_label: "simulation time t (s)".to_owned(),
+            y_label: "pressure at the probe (kPa)".to_owned(),
+            x_range: None,
+            y_range: None,
+            layers: vec![Layer::Lines {
+                label: String::new(),
+                lines: vec![envelope(&times, &kpa)],
+                color: PAPER_BLUE,
+                width: 1,
+            }],
+            legend: None,
+            right_gutter: 0,
+        }));
+    }
+    if panels.is_empty() {
+        return Ok(None);
+    }
+    Ok(Some(BuiltFigure {
+        figure: Figure {
+            stem: "pressure_probe".to_owned(),
+            title: "Pressure at the probe near the bed against time".to_owned(),
+            panels,
+            columns: 1,
+            panel_size: (1300, 360),
+        },
+        kind: FigureKind::PressureProbe,
+        case_id: None,
+        caption: "The solver's pressure probe (probe.csv; by default x = 0.5 m, 1.5 d0 above the bed), one panel per group of speed of sound, density diffusion and Shepard filter, for the group's finest-resolution case with the lowest mean error. Long records are drawn by the lowest and highest sample of each of 1,500 time buckets, so the oscillations' envelope is kept.".to_owned(),
+    }))
+}
+
+/// The noise measure per noise group as bars (log10 of the mean noise in
+/// Pa, whiskers from the quietest to the noisiest case): the groups span
+/// decades (the physical c0 is about 100 times the reduced one).
+pub fn noise_figure(groups: &[NoiseGroup]) -> Option<BuiltFigure> {
+    if groups.is_empty() {
+        return None;
+    }
+    const SERIES: &str = "mean over the group's cases";
+    let bars = groups
+        .iter()
+        .map(|g| BarGroup {
+            label: g.label.clone(),
+            bars: vec![Bar {
+                series: SERIES.to_owned(),
+                value: Some(g.mean_pa.log10()),
+                low: Some(g.min_pa.log10()),
+                high: Some(g.max_pa.log10()),
+            }],
+        })
+        .collect();
+    Some(BuiltFigure {
+        figure: Figure {
+            stem: "pressure_noise".to_owned(),
+            title: "Pressure noise at the probe by speed of sound, density diffusion and Shepard filter".to_owned(),
+            panels: vec![Panel::Bars(BarPanel {
+                caption: String::new(),
+                x_label: String::new(),
+                y_label: "log10 of the noise (Pa)".to_owned(),
+                series: vec![SERIES.to_owned()],
+                groups: bars,
+                decimals: 2,
+            })],
+            columns: 1,
+            panel_size: (1300, 560),
+        },
+        kind: FigureKind::PressureNoise,
+        case_id: None,
+        caption: "Noise: the standard deviation of the high-pass part of the probe signal (the signal minus its 10 ms centred moving average), log10 of Pa (3 is 1 kPa, 6 is 1 MPa, the paper's figure for the physical c0). Bars: the mean over the group's cases; whiskers: the quietest and the noisiest case. The table below gives the numbers.".to_owned(),
+    })
 }
 
 /// A case's own figure: its surfaces over the experiment at every time.

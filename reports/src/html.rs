@@ -40,14 +40,14 @@ pub fn escape(text: &str) -> String {
 }
 
 /// A number in percent with one decimal, or a dash.
-fn percent(value: Option<f64>) -> String {
+pub(crate) fn percent(value: Option<f64>) -> String {
     value
         .filter(|v| v.is_finite())
         .map_or("–".to_owned(), |v| format!("{:.1}", 100.0 * v))
 }
 
 /// A number with `decimals` decimals, or a dash.
-fn number(value: Option<f64>, decimals: usize) -> String {
+pub(crate) fn number(value: Option<f64>, decimals: usize) -> String {
     value
         .filter(|v| v.is_finite())
         .map_or("–".to_owned(), |v| format!("{v:.decimals$}"))
@@ -106,7 +106,7 @@ impl<'a> Page<'a> {
             self.out,
             "<p>{} cases: {ok} finished, {failed} failed. Reference: {}. Channel depth: {} m. Time shift: {:.3} s. Error grid spacing: {} m.</p>\n\
              <p>Machine-readable: <a href=\"../study.csv\">study.csv</a>, <a href=\"../study.parquet\">study.parquet</a>, <a href=\"figures.json\">figures.json</a> (every figure and the numbers of Figure 9).</p>\n\
-             <nav><a href=\"#fig9\">Figure 9</a><a href=\"#surfaces\">Figures 5-8</a><a href=\"#field\">Figure 3</a><a href=\"#time\">Error and front</a><a href=\"#cases\">Cases</a></nav>\n",
+             <nav><a href=\"#fig9\">Figure 9</a><a href=\"#surfaces\">Figures 5-8</a><a href=\"#field\">Figure 3</a><a href=\"#time\">Error and front</a><a href=\"#convergence\">Convergence</a><a href=\"#pressure\">Pressure</a><a href=\"#questions\">Open questions</a><a href=\"#cases\">Cases</a></nav>\n",
             s.cases.len(),
             escape(&reference),
             number(s.depth, 3),
@@ -152,10 +152,38 @@ impl<'a> Page<'a> {
         let _ = writeln!(self.out, "<p>{}</p>", escape(text));
     }
 
+    /// A bulleted list of sentences.
+    pub fn list(&mut self, items: &[String]) {
+        self.out.push_str("<ul>\n");
+        for item in items {
+            let _ = writeln!(self.out, "<li>{}</li>", escape(item));
+        }
+        self.out.push_str("</ul>\n");
+    }
+
+    /// A table: a header row and text cells (the first column left-aligned).
+    pub fn table(&mut self, header: &[&str], rows: &[Vec<String>]) {
+        self.out.push_str("<table>\n<tr>");
+        for (i, h) in header.iter().enumerate() {
+            let class = if i == 0 { " class=\"text\"" } else { "" };
+            let _ = write!(self.out, "<th{class}>{}</th>", escape(h));
+        }
+        self.out.push_str("</tr>\n");
+        for row in rows {
+            self.out.push_str("<tr>");
+            for (i, cell) in row.iter().enumerate() {
+                let class = if i == 0 { " class=\"text\"" } else { "" };
+                let _ = write!(self.out, "<td{class}>{}</td>", escape(cell));
+            }
+            self.out.push_str("</tr>\n");
+        }
+        self.out.push_str("</table>\n");
+    }
+
     /// The table of cases sorted by mean error, with the varying parameters.
     pub fn case_table(&mut self) {
         let s = self.study;
-        self.out.push_str("<table>\n<tr><th>rank</th><th class=\"text\">case</th><th class=\"text\">status</th><th>mean error (%)</th>");
+        self.out.push_str("<table>\n<tr><th>rank</th><th class=\"text\">case</th><th class=\"text\">status</th><th>mean error (%)</th><th>error band (%)</th><th>pressure noise (Pa)</th>");
         for axis in &s.axes {
             let _ = write!(self.out, "<th class=\"text\">{}</th>", escape(&axis.name));
         }
@@ -173,6 +201,11 @@ impl<'a> Page<'a> {
                 escape(&row.status),
                 percent(case.mean_error())
             );
+            let band = case.error_band().map_or("–".to_owned(), |(lo, hi)| {
+                format!("{} to {}", percent(Some(lo)), percent(Some(hi)))
+            });
+            let noise = number(row.pressure_noise_pa, 0);
+            let _ = write!(self.out, "<td>{band}</td><td>{noise}</td>");
             for axis in &s.axes {
                 let _ = write!(
                     self.out,

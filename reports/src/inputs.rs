@@ -227,6 +227,27 @@ pub fn read_streamlines(post_dir: &Path, k: usize) -> Result<Option<Polylines>, 
     read_polylines(&post_file(post_dir, "streamlines", k, "csv"), "y")
 }
 
+/// File name of the solver's pressure probe in a run directory
+/// (`time_s,pressure_pa`, contract 2).
+pub const PROBE_FILE: &str = "probe.csv";
+
+/// A sampled signal: times (s) and values.
+pub type Signal = (Vec<f64>, Vec<f64>);
+
+/// The pressure probe of the run in `case_dir` (`probe.csv`): times (s)
+/// and pressures (Pa, NaN where no fluid reached the probe); `Ok(None)`
+/// when the run wrote no probe.
+pub fn read_probe(case_dir: &Path) -> Result<Option<Signal>, ReportError> {
+    let path = case_dir.join(PROBE_FILE);
+    let Some(frame) = read_table(&path)? else {
+        return Ok(None);
+    };
+    Ok(Some((
+        numbers(&frame, "time_s", &path)?,
+        numbers(&frame, "pressure_pa", &path)?,
+    )))
+}
+
 /// The |v| grid of reference time `k` (`grid_kk.parquet`): nodes one row
 /// each, x fastest; a node without fluid gets NaN whatever `vmag` says.
 pub fn read_grid(post_dir: &Path, k: usize) -> Result<Option<Grid>, ReportError> {

@@ -18,12 +18,15 @@
 #![warn(missing_docs)]
 
 mod atomic;
+pub mod convergence;
 mod error;
 pub mod figure;
 pub mod figures;
 mod fonts;
 mod html;
 pub mod inputs;
+pub mod noise;
+pub mod questions;
 mod report;
 pub mod study;
 pub mod table;

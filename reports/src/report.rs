@@ -9,12 +9,16 @@ use serde::Serialize;
 
 use crate::ReportError;
 use crate::atomic::write_bytes_atomically;
+use crate::convergence::{ConvergenceNumbers, convergence_numbers};
 use crate::figure::{FigureFiles, render};
 use crate::figures::{
-    BuiltFigure, Fig9Numbers, FigureKind, case_figure, error_time_figure, field_figure, fig9_axes,
-    fig9_figure, fig9_numbers, front_time_figure, surface_figures,
+    BuiltFigure, Fig9Numbers, FigureKind, case_figure, convergence_figures, error_time_figure,
+    field_figure, fig9_axes, fig9_figure, fig9_numbers, front_time_figure, noise_figure,
+    probe_figure, surface_figures,
 };
-use crate::html::{Drawn, Page};
+use crate::html::{Drawn, Page, number, percent};
+use crate::noise::{NoiseGroup, noise_groups};
+use crate::questions::{Answers, answer};
 use crate::study::Study;
 
 /// Choices the user can make about the report.
@@ -66,6 +70,9 @@ struct FiguresJson<'a> {
     shift: f64,
     figures: Vec<FigureEntry<'a>>,
     figure9: &'a [Fig9Numbers],
+    convergence: &'a ConvergenceNumbers,
+    pressure_noise: &'a [NoiseGroup],
+    open_questions: &'a Answers,
     warnings: &'a [String],
 }
 
@@ -129,6 +136,15 @@ pub fn write_report_with(
         .into_iter()
         .collect();
     let over_time = vec![error_time_figure(&study), front_time_figure(&study)];
+    let convergence = convergence_numbers(&study);
+    let convergence_built = convergence_figures(&study, &convergence);
+    let noise = noise_groups(&study);
+    let pressure_built: Vec<BuiltFigure> = kept(probe_figure(&study, &noise), &mut warnings)
+        .flatten()
+        .into_iter()
+        .chain(noise_figure(&noise))
+        .collect();
+    let answers = answer(&study);
     let per_case: Vec<BuiltFigure> = study
         .cases
         .iter()
@@ -140,6 +156,8 @@ pub fn write_report_with(
     let surfaces_drawn = draw_all(&surfaces, &figure_dir)?;
     let field_drawn = draw_all(&field, &figure_dir)?;
     let time_drawn = draw_all(&over_time, &figure_dir)?;
+    let convergence_drawn = draw_all(&convergence_built, &figure_dir)?;
+    let pressure_drawn = draw_all(&pressure_built, &figure_dir)?;
     let case_drawn = draw_all(&per_case, &figure_dir)?;
 
     study.warnings.extend(warnings);
@@ -148,6 +166,8 @@ pub fn write_report_with(
         .chain(&surfaces_drawn)
         .chain(&field_drawn)
         .chain(&time_drawn)
+        .chain(&convergence_drawn)
+        .chain(&pressure_drawn)
         .chain(&case_drawn)
         .collect();
     remove_stale_figures(&figure_dir, &all)?;
@@ -176,6 +196,40 @@ pub fn write_report_with(
     }
     page.section("time", "Error and front position against time", "");
     time_drawn.iter().for_each(|d| page.figure(d));
+    page.section(
+        "convergence",
+        "Convergence with resolution",
+        "Mean error and front position against the particle spacing d0, one line per configuration (the cases that differ only in resolution).",
+    );
+    convergence_drawn.iter().for_each(|d| page.figure(d));
+    convergence_section_table(&mut page, &convergence);
+    page.section(
+        "pressure",
+        "Pressure noise at the probe",
+        "The paper reports pressure oscillations of about 1e6 Pa with the physical speed of sound and names density filters as the cure.",
+    );
+    pressure_drawn.iter().for_each(|d| page.figure(d));
+    noise_section_table(&mut page, &noise);
+    page.section(
+        "questions",
+        "Open questions",
+        "The paper's open questions, answered with the numbers of this study (sentences are phrased from the computed comparisons).",
+    );
+    for (title, sentences) in [
+        ("Does DBC remove the front-ahead tendency?", &answers.fronts),
+        (
+            "Does the modern preset beat every configuration of the paper?",
+            &answers.modern,
+        ),
+        (
+            "How does the pressure noise change with c0, delta-SPH and Shepard?",
+            &answers.noise,
+        ),
+        ("Best mean error", &answers.best),
+    ] {
+        page.paragraph(title);
+        page.list(sentences);
+    }
     page.section(
         "cases",
         "Cases by mean error",
@@ -213,6 +267,9 @@ pub fn write_report_with(
             })
             .collect(),
         figure9: &numbers,
+        convergence: &convergence,
+        pressure_noise: &noise,
+        open_questions: &answers,
         warnings: &study.warnings,
     };
     let figures_json = report_dir.join("figures.json");
@@ -227,6 +284,67 @@ pub fn write_report_with(
         best_case,
         warnings: study.warnings.clone(),
     })
+}
+
+/// The convergence numbers as a table: per configuration, the mean error
+/// and front per d0 and the observed orders.
+fn convergence_section_table(page: &mut Page, numbers: &ConvergenceNumbers) {
+    if numbers.series.is_empty() {
+        page.paragraph("Not enough cases: no configuration was run at two or more resolutions.");
+        return;
+    }
+    let rows: Vec<Vec<String>> = numbers
+        .series
+        .iter()
+        .map(|s| {
+            let list = |v: &[f64], f: &dyn Fn(f64) -> String| {
+                v.iter().map(|&x| f(x)).collect::<Vec<_>>().join(", ")
+            };
+            vec![
+                s.label.clone(),
+                list(&s.d0, &|d| number(Some(1000.0 * d), 2)),
+                list(&s.mean_error, &|e| percent(Some(e))),
+                s.error_order.describe(),
+                list(&s.front, &|x| number(Some(x), 3)),
+                s.front_order.describe(),
+            ]
+        })
+        .collect();
+    page.table(
+        &[
+            "configuration",
+            "d0 (mm)",
+            "mean error (%)",
+            "order (error)",
+            "front (m)",
+            "order (front)",
+        ],
+        &rows,
+    );
+}
+
+/// The noise groups as a table.
+fn noise_section_table(page: &mut Page, groups: &[NoiseGroup]) {
+    if groups.is_empty() {
+        page.paragraph("No finished case has a pressure probe (probe.csv).");
+        return;
+    }
+    let rows: Vec<Vec<String>> = groups
+        .iter()
+        .map(|g| {
+            vec![
+                g.label.clone(),
+                g.cases.len().to_string(),
+                number(Some(g.mean_pa), 0),
+                number(Some(g.min_pa), 0),
+                number(Some(g.max_pa), 0),
+            ]
+        })
+        .collect();
+    page.table(
+        &["group", "cases", "mean noise (Pa)", "min (Pa)", "max (Pa)"],
+        &rows,
+    );
 }
 
 /// The value of a figure builder; its error becomes a warning.

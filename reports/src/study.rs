@@ -111,6 +111,23 @@ pub fn value_text(value: &Value) -> String {
     }
 }
 
+/// A parameter value in few characters, for labels: strings bare, numbers
+/// to 4 significant digits without trailing zeros (`24.26`, `1484`, `0.03`).
+pub fn short_value(value: &Value) -> String {
+    const SIGNIFICANT: i32 = 4;
+    match value.as_f64() {
+        Some(x) if x != 0.0 && x.is_finite() => {
+            let decimals = (SIGNIFICANT - 1 - x.abs().log10().floor() as i32).max(0) as usize;
+            let text = format!("{x:.decimals$}");
+            match text.contains('.') {
+                true => text.trim_end_matches('0').trim_end_matches('.').to_owned(),
+                false => text,
+            }
+        }
+        _ => value_text(value),
+    }
+}
+
 /// Order of parameter values: numbers by value before any text.
 fn compare_values(a: &Value, b: &Value) -> Ordering {
     match (a.as_f64(), b.as_f64()) {
@@ -268,6 +285,17 @@ impl Study {
 mod tests {
     use super::*;
     use serde_json::json;
+
+    #[test]
+    fn short_values_keep_four_significant_digits() {
+        // 20 sqrt(9.81 x 0.15) = 24.2610..., the modern preset's c0.
+        assert_eq!(short_value(&json!(24.261079942986875)), "24.26");
+        assert_eq!(short_value(&json!(1484.0)), "1484");
+        assert_eq!(short_value(&json!(12.1)), "12.1");
+        assert_eq!(short_value(&json!(0.03)), "0.03");
+        assert_eq!(short_value(&json!(0)), "0");
+        assert_eq!(short_value(&json!("dbc")), "dbc");
+    }
 
     #[test]
     fn values_sort_numbers_first_by_value() {

@@ -34,8 +34,10 @@ fn every_image_the_page_shows_exists_and_is_a_png() {
     let report_dir = summary.index.parent().unwrap();
     let images = attribute_values(&html, "src");
     // Figure 9 by res and by h (the only varying axes besides the pair), 2
-    // surface figures (res 4, 5), 1 field, 2 over time, 12 + 1 finished cases.
-    assert_eq!(images.len(), 2 + 2 + 1 + 2 + 13, "{images:?}");
+    // surface figures (res 4, 5), 1 field, 2 over time, 1 convergence (six
+    // EOS x viscosity configurations at res 4 and 5; no probe files, so no
+    // pressure figures), 12 + 1 finished cases.
+    assert_eq!(images.len(), 2 + 2 + 1 + 2 + 1 + 13, "{images:?}");
     for src in &images {
         let bytes = fs::read(report_dir.join(src)).unwrap_or_else(|e| panic!("{src}: {e}"));
         assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n", "{src} is not a PNG");

@@ -1,0 +1,95 @@
+//! Pressure noise at the probe: the cases grouped by what the paper and
+//! issue 6 say should change it (the speed of sound, density diffusion and
+//! the Shepard filter), with the noise measure of each case (the study
+//! table's `pressure_noise_pa`: the standard deviation of the high-pass
+//! part of `probe.csv`, computed by the solver's measure).
+
+use serde::Serialize;
+
+use crate::study::{Case, Study, short_value};
+
+/// The parameters whose effect on the pressure noise the report shows.
+pub const NOISE_PARAMS: [&str; 4] = ["c0", "density_diffusion", "delta", "shepard"];
+
+/// The cases sharing one choice of the varying [`NOISE_PARAMS`].
+#[derive(Debug, Clone, Serialize)]
+pub struct NoiseGroup {
+    /// `c0 = 1484, density_diffusion = none`; `all cases` when none varies.
+    pub label: String,
+    /// Case ids with a noise value.
+    pub cases: Vec<String>,
+    /// Their noise, Pa.
+    pub noise_pa: Vec<f64>,
+    /// Mean of the noise, Pa.
+    pub mean_pa: f64,
+    /// Smallest noise, Pa.
+    pub min_pa: f64,
+    /// Largest noise, Pa.
+    pub max_pa: f64,
+}
+
+/// The varying noise parameters of the study, in [`NOISE_PARAMS`] order.
+pub fn varying_noise_params(study: &Study) -> Vec<&'static str> {
+    NOISE_PARAMS
+        .into_iter()
+        .filter(|p| study.axis(p).is_some())
+        .collect()
+}
+
+/// The noise group label of a case.
+pub fn noise_label(case: &Case, params: &[&str]) -> String {
+    if params.is_empty() {
+        return "all cases".to_owned();
+    }
+    params
+        .iter()
+        .map(|p| {
+            let value = case.row.params.get(*p).map(short_value).unwrap_or_default();
+            format!("{p} = {value}")
+        })
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+/// The noise of a case, Pa, when it finished and has a probe.
+pub fn case_noise(case: &Case) -> Option<f64> {
+    case.row
+        .pressure_noise_pa
+        .filter(|n| case.row.is_ok() && n.is_finite())
+}
+
+/// The cases with a noise value, grouped by the varying noise parameters
+/// (groups in order of their mean noise, quietest first).
+pub fn noise_groups(study: &Study) -> Vec<NoiseGroup> {
+    let params = varying_noise_params(study);
+    let mut groups: Vec<NoiseGroup> = Vec::new();
+    for case in &study.cases {
+        let Some(noise) = case_noise(case) else {
+            continue;
+        };
+        let label = noise_label(case, &params);
+        let group = match groups.iter_mut().position(|g| g.label == label) {
+            Some(i) => &mut groups[i],
+            None => {
+                groups.push(NoiseGroup {
+                    label,
+                    cases: Vec::new(),
+                    noise_pa: Vec::new(),
+                    mean_pa: 0.0,
+                    min_pa: 0.0,
+                    max_pa: 0.0,
+                });
+                groups.last_mut().expect("just pushed")
+            }
+        };
+        group.cases.push(case.row.case_id.clone());
+        group.noise_pa.push(noise);
+    }
+    for g in &mut groups {
+        g.mean_pa = g.noise_pa.iter().sum::<f64>() / g.noise_pa.len() as f64;
+        g.min_pa = g.noise_pa.iter().copied().fold(f64::INFINITY, f64::min);
+        g.max_pa = g.noise_pa.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    }
+    groups.sort_by(|a, b| a.mean_pa.total_cmp(&b.mean_pa));
+    groups
+}

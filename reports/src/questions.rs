@@ -1,0 +1,359 @@
+//! The paper's open questions (issue 6), answered from the study's numbers:
+//! does DBC remove the front-ahead tendency of the penalty walls, does the
+//! `modern` preset beat every configuration of the paper, and how does the
+//! pressure noise change with c0, density diffusion and the Shepard
+//! filter. Every sentence is phrased from a computed comparison; a
+//! comparison without the cases it needs says so.
+//!
+//! Like is compared with like: a "matched pair" is two finished cases that
+//! differ in one parameter only (every other parameter that varies in the
+//! study, resolution included, is equal).
+
+use serde::Serialize;
+
+use crate::convergence::configuration;
+use crate::noise::{case_noise, varying_noise_params};
+use crate::study::{Case, Study, short_value, value_text};
+
+/// The paper's mean error range for d = 18 mm (its section 4, Figure 9).
+const PAPER_ERROR_RANGE: &str = "15 to 20 % (for its d = 18 mm)";
+
+/// How far the simulated front is ahead of the experiment's, m: the mean
+/// over the reference times where both are known of front_sim - front_exp.
+pub fn front_lead(case: &Case) -> Option<f64> {
+    let metrics = case.metrics.as_ref()?;
+    let leads: Vec<f64> = metrics
+        .per_time
+        .iter()
+        .filter_map(|t| Some(t.front_sim? - t.front_exp?))
+        .collect();
+    mean(&leads)
+}
+
+/// The time shift that puts the simulated front where the experiment's is,
+/// s: for each reference time k with an experimental front x_k, the
+/// simulation time at which the simulated front track (front_sim at
+/// t_exp - `shift`) reaches x_k, by linear interpolation on the first
+/// segment that crosses it; the shift is the mean of t_exp,k minus those
+/// times. A shift above the one used (0.043 s in the paper) means the
+/// simulated front runs ahead. Times, s; fronts, m. `None` when no
+/// experimental front lies within the simulated track.
+pub fn front_time_shift(
+    t_exp: &[f64],
+    front_sim: &[Option<f64>],
+    front_exp: &[Option<f64>],
+    shift: f64,
+) -> Option<f64> {
+    let track: Vec<(f64, f64)> = t_exp
+        .iter()
+        .zip(front_sim)
+        .filter_map(|(&t, x)| Some((t - shift, (*x)?)))
+        .collect();
+    let crossing = |x: f64| {
+        track.windows(2).find_map(|w| {
+            let ((t0, x0), (t1, x1)) = (w[0], w[1]);
+            let inside = (x0 <= x && x <= x1) || (x1 <= x && x <= x0);
+            (inside && x1 != x0).then(|| t0 + (x - x0) / (x1 - x0) * (t1 - t0))
+        })
+    };
+    let lags: Vec<f64> = t_exp
+        .iter()
+        .zip(front_exp)
+        .filter_map(|(&t, x)| crossing((*x)?).map(|t_sim| t - t_sim))
+        .collect();
+    mean(&lags)
+}
+
+/// [`front_time_shift`] of a case from its `metrics.json`.
+pub fn case_front_shift(case: &Case, shift: f64) -> Option<f64> {
+    let per_time = &case.metrics.as_ref()?.per_time;
+    let t: Vec<f64> = per_time.iter().map(|p| p.t_exp).collect();
+    let sim: Vec<Option<f64>> = per_time.iter().map(|p| p.front_sim).collect();
+    let exp: Vec<Option<f64>> = per_time.iter().map(|p| p.front_exp).collect();
+    front_time_shift(&t, &sim, &exp, shift)
+}
+
+fn mean(values: &[f64]) -> Option<f64> {
+    (!values.is_empty()).then(|| values.iter().sum::<f64>() / values.len() as f64)
+}
+
+/// The finished cases with `param` = `a` and = `b` that agree on every
+/// other varying parameter, as (a case, b case) pairs.
+pub fn matched_pairs<'s>(
+    study: &'s Study,
+    param: &str,
+    a: &str,
+    b: &str,
+) -> Vec<(&'s Case, &'s Case)> {
+    let others: Vec<&str> = study
+        .axes
+        .iter()
+        .map(|x| x.name.as_str())
+        .filter(|n| *n != param)
+        .collect();
+    let finished = || study.cases.iter().filter(|c| c.mean_error().is_some());
+    finished()
+        .filter(|c| c.param(param) == a)
+        .filter_map(|ca| {
+            finished()
+                .find(|cb| {
+                    cb.param(param) == b && others.iter().all(|n| cb.param(n) == ca.param(n))
+                })
+                .map(|cb| (ca, cb))
+        })
+        .collect()
+}
+
+/// Means of `value` over the first and the second cases of `pairs` (the
+/// pairs where both have a value).
+fn paired_means(
+    pairs: &[(&Case, &Case)],
+    value: impl Fn(&Case) -> Option<f64>,
+) -> Option<(f64, f64, usize)> {
+    let both: Vec<(f64, f64)> = pairs
+        .iter()
+        .filter_map(|(a, b)| Some((value(a)?, value(b)?)))
+        .collect();
+    let (xs, ys): (Vec<f64>, Vec<f64>) = both.iter().copied().unzip();
+    Some((mean(&xs)?, mean(&ys)?, both.len()))
+}
+
+/// The answers: numbers for `figures.json` and sentences for the page.
+#[derive(Debug, Clone, Serialize, Default)]
+pub struct Answers {
+    /// Penalty against DBC walls: front lead and front-based time shift.
+    pub fronts: Vec<String>,
+    /// The modern preset against the paper's configurations.
+    pub modern: Vec<String>,
+    /// The pressure noise against c0, density diffusion and Shepard.
+    pub noise: Vec<String>,
+    /// The best mean error of the study, beside the paper's.
+    pub best: Vec<String>,
+}
+
+/// Answers the open questions from `study`.
+pub fn answer(study: &Study) -> Answers {
+    Answers {
+        fronts: fronts_answer(study),
+        modern: modern_answer(study),
+        noise: noise_answer(study),
+        best: best_answer(study),
+    }
+}
+
+fn cm(m: f64) -> String {
+    format!("{:.1} cm", 100.0 * m)
+}
+
+fn ahead_or_behind(lead: f64) -> &'static str {
+    if lead > 0.0 { "ahead of" } else { "behind" }
+}
+
+/// Does DBC remove the front-ahead tendency? Matched penalty/dbc pairs.
+fn fronts_answer(study: &Study) -> Vec<String> {
+    let pairs = matched_pairs(study, "walls", "penalty", "dbc");
+    let Some((lead_p, lead_d, n)) = paired_means(&pairs, front_lead) else {
+        return vec!["Penalty against DBC walls: not enough cases (no pair of finished cases that differ only in the wall model and have a front).".to_owned()];
+    };
+    let mut text = vec![format!(
+        "Over {n} pairs of cases that differ only in the wall model, the simulated front is on average {} {} the experiment's with penalty walls and {} {} it with DBC walls.",
+        cm(lead_p.abs()),
+        ahead_or_behind(lead_p),
+        cm(lead_d.abs()),
+        ahead_or_behind(lead_d)
+    )];
+    if let Some((shift_p, shift_d, m)) = paired_means(&pairs, |c| case_front_shift(c, study.shift))
+    {
+        text.push(format!(
+            "The time shift that puts the simulated front on the experiment's is {shift_p:.3} s with penalty walls and {shift_d:.3} s with DBC walls (mean over {m} pairs; the comparison uses {:.3} s, and a larger best shift means the front runs ahead).",
+            study.shift
+        ));
+    }
+    let verdict = if lead_p <= 0.0 {
+        "With penalty walls the front does not run ahead here, so there is no front-ahead tendency for DBC to remove."
+    } else if lead_d <= 0.0 {
+        "DBC walls remove the front-ahead tendency."
+    } else if lead_d < lead_p {
+        "DBC walls reduce the front-ahead tendency but do not remove it."
+    } else {
+        "DBC walls do not reduce the front-ahead tendency."
+    };
+    text.push(verdict.to_owned());
+    text
+}
+
+/// A mean error with its band, in percent: `12.1 % (band 11.0 to 17.8 %)`.
+fn error_with_band(case: &Case) -> String {
+    let e = case.mean_error().unwrap_or(f64::NAN);
+    match case.error_band() {
+        Some((lo, hi)) => format!(
+            "{:.1} % (band {:.1} to {:.1} %)",
+            100.0 * e,
+            100.0 * lo,
+            100.0 * hi
+        ),
+        None => format!("{:.1} %", 100.0 * e),
+    }
+}
+
+/// The best case of `cases` by mean error.
+fn best_of<'a>(cases: impl Iterator<Item = &'a Case>) -> Option<&'a Case> {
+    cases.filter(|c| c.mean_error().is_some()).min_by(|a, b| {
+        a.mean_error()
+            .unwrap_or(f64::INFINITY)
+            .total_cmp(&b.mean_error().unwrap_or(f64::INFINITY))
+    })
+}
+
+/// Does the modern preset beat every configuration of the paper?
+fn modern_answer(study: &Study) -> Vec<String> {
+    let is_modern = |c: &&Case| c.param("preset") == "modern";
+    let Some(modern) = best_of(study.cases.iter().filter(is_modern)) else {
+        return vec![
+            "Modern preset: not enough cases (no finished case with preset = modern).".to_owned(),
+        ];
+    };
+    let mut configurations: Vec<String> = Vec::new();
+    for case in study
+        .cases
+        .iter()
+        .filter(|c| !is_modern(c) && c.mean_error().is_some())
+    {
+        let label = configuration(study, case);
+        if !configurations.contains(&label) {
+            configurations.push(label);
+        }
+    }
+    if configurations.is_empty() {
+        return vec![format!(
+            "The modern preset's best mean error is {} ({}); there is no finished case of the paper's model to compare with: not enough cases.",
+            error_with_band(modern),
+            modern.row.case_id
+        )];
+    }
+    let bests: Vec<&Case> = configurations
+        .iter()
+        .filter_map(|label| {
+            best_of(
+                study
+                    .cases
+                    .iter()
+                    .filter(|c| !is_modern(c) && configuration(study, c) == *label),
+            )
+        })
+        .collect();
+    let e = modern.mean_error().unwrap_or(f64::INFINITY);
+    let beaten = bests
+        .iter()
+        .filter(|c| e < c.mean_error().unwrap_or(f64::NEG_INFINITY))
+        .count();
+    let beyond_band = match modern.error_band() {
+        Some((_, high)) => bests
+            .iter()
+            .filter(|c| c.error_band().is_some_and(|(low, _)| high < low))
+            .count(),
+        None => 0,
+    };
+    let best_paper = best_of(bests.iter().copied()).expect("at least one configuration");
+    let verdict = if beaten == bests.len() {
+        "The modern preset beats every configuration of the paper's model in mean error"
+    } else {
+        "The modern preset does not beat every configuration of the paper's model"
+    };
+    vec![
+        format!(
+            "The modern preset's best mean error is {} ({}). It is lower than the best mean error (over resolution) of {beaten} of the {} configurations of the paper's model, and lower beyond both error bands for {beyond_band} of them.",
+            error_with_band(modern),
+            modern.row.case_id,
+            bests.len()
+        ),
+        format!(
+            "{verdict}; the best of those is {} with {}.",
+            best_paper.row.case_id,
+            error_with_band(best_paper)
+        ),
+    ]
+}
+
+/// How does the pressure noise change with c0, delta-SPH and Shepard?
+fn noise_answer(study: &Study) -> Vec<String> {
+    let params = varying_noise_params(study);
+    if !study.cases.iter().any(|c| case_noise(c).is_some()) {
+        return vec![
+            "Pressure noise: not enough cases (no finished case has a probe.csv).".to_owned(),
+        ];
+    }
+    if params.is_empty() {
+        return vec!["Pressure noise: not enough cases (c0, density diffusion, delta and the Shepard filter do not vary in this study).".to_owned()];
+    }
+    let mut text = Vec::new();
+    for param in params {
+        let values: Vec<String> = study
+            .axis(param)
+            .map(|a| a.values.iter().map(value_text).collect())
+            .unwrap_or_default();
+        let mut compared = false;
+        for (i, a) in values.iter().enumerate() {
+            for b in &values[i + 1..] {
+                let pairs = matched_pairs(study, param, a, b);
+                let Some((noise_a, noise_b, n)) = paired_means(&pairs, case_noise) else {
+                    continue;
+                };
+                compared = true;
+                let short = |v: &str| {
+                    short_value(
+                        &serde_json::from_str(v).unwrap_or(serde_json::Value::String(v.to_owned())),
+                    )
+                };
+                text.push(format!(
+                    "{param} = {} against {param} = {}: mean noise {:.0} Pa against {:.0} Pa over {n} pairs that differ only in {param}, a ratio of {:.2}.",
+                    short(b),
+                    short(a),
+                    noise_b,
+                    noise_a,
+                    noise_b / noise_a
+                ));
+            }
+        }
+        if !compared {
+            text.push(format!(
+                "{param}: not enough cases (no two finished cases with a probe differ only in {param})."
+            ));
+        }
+    }
+    text
+}
+
+/// The best mean error of the study beside the paper's.
+fn best_answer(study: &Study) -> Vec<String> {
+    let Some(best) = study.best() else {
+        return vec!["No finished case: not enough cases.".to_owned()];
+    };
+    vec![format!(
+        "The lowest mean error of this study is {}, case {} (res {}); the paper reports {PAPER_ERROR_RANGE}.",
+        error_with_band(best),
+        best.row.case_id,
+        best.param("res")
+    )]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The simulated front x = 1 + 2 t_sim, sampled at t_exp = 0.2, 0.3,
+    /// 0.4 s with the shift 0.043 s (t_sim 0.157, 0.257, 0.357: x = 1.314,
+    /// 1.514, 1.714 m); the experiment's front is x = 1 + 2 (t_exp - 0.06):
+    /// 1.28, 1.48, 1.68 m. The first lies before the track (t_sim 0.14 s)
+    /// and is skipped; the others are reached at t_sim 0.24 and 0.34 s, lags
+    /// 0.06 s each: the best shift is 0.06 s.
+    #[test]
+    fn the_front_shift_is_the_lag_of_the_simulated_front() {
+        let t = [0.2, 0.3, 0.4];
+        let sim = t.map(|t| Some(1.0 + 2.0 * (t - 0.043)));
+        let exp = t.map(|t| Some(1.0 + 2.0 * (t - 0.06)));
+        let s = front_time_shift(&t, &sim, &exp, 0.043).unwrap();
+        assert!((s - 0.06).abs() < 1e-12, "{s}");
+        assert_eq!(front_time_shift(&t, &sim, &[None, None, None], 0.043), None);
+    }
+}
