@@ -2,14 +2,20 @@
 //! SPHERIC wet-bed dam break, set up as the paper's (Jonsson et al. 2015,
 //! LS-DYNA) model with every parameter the paper varies as a case field.
 //!
-//! It owns: the case ([`CaseConfig`], SPEC section 1) and its geometry and
-//! particle lattice; the physics of SPEC sections 2-4, one trait per concept
-//! and one file per variant ([`kernel`], [`eos`], [`walls`], [`integrator`]),
-//! the Monaghan viscosity, the smoothing length and the time step; the
+//! It owns: the case ([`CaseConfig`], SPEC section 1, with its presets) and
+//! its geometry, particle lattice and wall-particle layers; the physics of
+//! SPEC sections 2-4, one trait per concept and one file per variant
+//! ([`kernel`]: cubic spline, Wendland C2; [`eos`]; [`walls`]: penalty
+//! contact, dynamic boundary particles; [`integrator`]), the Monaghan
+//! viscosity, the smoothing length, the time step, and the models beyond
+//! the paper: density diffusion ([`diffusion`], delta-SPH), the Shepard
+//! filter ([`shepard`]) and the pressure probe with its noise measure
+//! ([`probe`]); the
 //! neighbour search (a cell-linked list, particles sorted by cell) and the
 //! one pair loop ([`rates`]) that gives every rate, on rayon threads with
 //! results that do not depend on the thread count; and the output of a run
-//! ([`run_case`]: Parquet dumps, optional VTK, `run.json`, all atomic).
+//! ([`run_case`]: Parquet dumps, optional VTK, `probe.csv`, `run.json`, all
+//! atomic).
 //!
 //! It never touches post-processing, reference data, figures or the
 //! command line, and depends on no other wetbed crate: the dump files and

@@ -2,7 +2,7 @@
 
 use super::{EquationOfState, compression};
 
-/// Exponent k of Eq. (11) used by the paper's reference [20].
+/// Exponent k of Eq. (11) used by the paper's reference \[20\].
 pub const PAPER_K: f64 = 2.0;
 
 /// Linear polynomial EOS, Eq. (10), with C5 = C6 = C7 = 0 (no energy term):
