@@ -109,7 +109,10 @@ impl Simulation {
     /// (each particle's density is the one whose pressure is rho0 g times its
     /// depth below its block's surface, so the run starts at rest in
     /// equilibrium whatever the EOS), masses rho_i d0^2 (every particle owns
-    /// one lattice cell), h = h0 = 1.2 d0.
+    /// one lattice cell), h = h0 = 1.2 d0. With DBC walls the gate becomes a
+    /// plate of the wall layers' thickness and the wall and gate particles
+    /// (ids after the fluid's) start at the density of the hydrostatic
+    /// pressure of the water they face ([`Geometry::depth_at_rest`]).
     pub fn new(case: &CaseConfig, geometry: &Geometry) -> Result<Simulation, SolverError> {
         case.validate().map_err(SolverError::Unsupported)?;
         let d0 = case.d0();
