@@ -162,13 +162,14 @@ fn fronts_answer(study: &Study) -> Vec<String> {
         cm(lead_d.abs()),
         ahead_or_behind(lead_d)
     )];
-    if let Some((shift_p, shift_d, m)) = paired_means(&pairs, |c| case_front_shift(c, study.shift))
-    {
-        text.push(format!(
+    let sentence = match paired_means(&pairs, |c| case_front_shift(c, study.shift)) {
+        Some((shift_p, shift_d, m)) => format!(
             "The time shift that puts the simulated front on the experiment's is {shift_p:.3} s with penalty walls and {shift_d:.3} s with DBC walls (mean over {m} pairs; the comparison uses {:.3} s, and a larger best shift means the front runs ahead).",
             study.shift
-        ));
-    }
+        ),
+        None => "The front-based time shift: not enough cases (no pair has an experimental front within both simulated front tracks).".to_owned(),
+    };
+    text.push(sentence);
     let verdict = if lead_p <= 0.0 {
         "With penalty walls the front does not run ahead here, so there is no front-ahead tendency for DBC to remove."
     } else if lead_d <= 0.0 {
