@@ -363,12 +363,30 @@ fn file_name(path: &Path) -> String {
         .unwrap_or_default()
 }
 
-/// Reads a whole file, naming it on failure.
+/// The largest profile file read, bytes. The archive's files hold a few
+/// hundred points (under 10 kB); anything near this is not a profile, and
+/// is refused before it is read into memory (a 2 GB line, say).
+pub const MAX_PROFILE_BYTES: u64 = 4 << 20;
+
+/// Reads a whole profile file, naming it on failure; refuses files larger
+/// than [`MAX_PROFILE_BYTES`].
 fn read(path: &Path) -> Result<Vec<u8>, ReferenceError> {
-    std::fs::read(path).map_err(|source| ReferenceError::Io {
+    let io = |source| ReferenceError::Io {
         path: path.to_owned(),
         source,
-    })
+    };
+    let size = std::fs::metadata(path).map_err(io)?.len();
+    if size > MAX_PROFILE_BYTES {
+        return Err(ReferenceError::Parse {
+            file: path.display().to_string(),
+            line: 1,
+            column: 1,
+            message: format!(
+                "{size} bytes: too large for a profile (two columns x y in cm, at most {MAX_PROFILE_BYTES} bytes expected)"
+            ),
+        });
+    }
+    std::fs::read(path).map_err(io)
 }
 
 #[cfg(test)]

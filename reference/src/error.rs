@@ -119,6 +119,21 @@ pub enum ReferenceError {
         item: String,
     },
 
+    /// A time in `stoker:t1,t2,...` is not after the one before it.
+    #[error(
+        "'{spec}': item {index} '{item}' is not after item {} ({previous} s): list the times in increasing order", index - 1
+    )]
+    TimesOutOfOrder {
+        /// The whole spec.
+        spec: String,
+        /// 1-based item number.
+        index: usize,
+        /// The item as written.
+        item: String,
+        /// The time of the item before, s.
+        previous: f64,
+    },
+
     /// The Stoker solution was asked for impossible depths.
     #[error("Stoker solution: {0}")]
     Stoker(String),

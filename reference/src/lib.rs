@@ -127,11 +127,22 @@ fn stoker_times(spec: &str) -> Result<Option<Vec<f64>>, ReferenceError> {
             item: item.to_owned(),
         }),
     };
-    list.split(',')
+    let times = list
+        .split(',')
         .enumerate()
         .map(parse)
-        .collect::<Result<Vec<_>, _>>()
-        .map(Some)
+        .collect::<Result<Vec<_>, _>>()?;
+    // Each time is one profile, in order: a time that does not increase is
+    // a typo (the per-time outputs and the mean would count it twice).
+    if let Some(k) = (1..times.len()).find(|&k| times[k] <= times[k - 1]) {
+        return Err(ReferenceError::TimesOutOfOrder {
+            spec: spec.to_owned(),
+            index: k + 1,
+            item: list.split(',').nth(k).unwrap_or("").to_owned(),
+            previous: times[k - 1],
+        });
+    }
+    Ok(Some(times))
 }
 
 /// The Stoker solution at `times` as a reference set.
@@ -265,6 +276,17 @@ mod tests {
             err,
             "'stoker:0.1,-2': item 2 '-2' is not a positive time in seconds"
         );
+        let err = resolve("stoker:0.156,0.281,0.219", 0.038)
+            .unwrap_err()
+            .to_string();
+        assert_eq!(
+            err,
+            "'stoker:0.156,0.281,0.219': item 3 '0.219' is not after item 2 (0.281 s): list the times in increasing order"
+        );
+        assert!(matches!(
+            resolve("stoker:0.2,0.2", 0.038),
+            Err(ReferenceError::TimesOutOfOrder { index: 2, .. })
+        ));
         let err = resolve("spheric-d18", 0.018).unwrap_err().to_string();
         assert!(
             err.starts_with("unknown reference 'spheric-d18': expected one of spheric-d38, stoker"),

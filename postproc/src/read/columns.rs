@@ -41,6 +41,10 @@ pub struct ColumnMap {
     /// The field separator (CSV); guessed from the header when absent.
     #[serde(default)]
     pub separator: Option<char>,
+    /// Factor from the file's length unit to m, applied to positions and
+    /// velocities (`0.001` for mm and mm/s); none: the file is in m.
+    #[serde(default)]
+    pub scale: Option<f64>,
 }
 
 /// The named column mappings.
@@ -72,6 +76,7 @@ impl ColumnMap {
                 kind: None,
                 fluid: vec![0.0],
                 separator: None,
+                scale: None,
             },
             Preset::DualSphysics => ColumnMap {
                 x: "Pos.x [m]".into(),
@@ -84,6 +89,7 @@ impl ColumnMap {
                 kind: s("Type"),
                 fluid: vec![3.0],
                 separator: Some(';'),
+                scale: None,
             },
             Preset::Vtk => ColumnMap {
                 x: "points[0]".into(),
@@ -96,13 +102,15 @@ impl ColumnMap {
                 kind: None,
                 fluid: Vec::new(),
                 separator: None,
+                scale: None,
             },
         }
     }
 
     /// Parses `--columns`: either `key=NAME,key=NAME,...` laid over `base`
-    /// (keys x, y, vx, vy, p, rho, id, kind, fluid), or the path of a TOML
-    /// file with the same keys (and `separator`).
+    /// (keys x, y, vx, vy, p, rho, id, kind, fluid, and scale: the factor
+    /// to m of the file's lengths), or the path of a TOML file with the same
+    /// keys (and `separator`).
     pub fn parse(spec: &str, base: ColumnMap) -> Result<Self, PostError> {
         if spec.ends_with(".toml") {
             let path = Path::new(spec);
@@ -131,9 +139,16 @@ impl ColumnMap {
                         PostError::Invalid(format!("--columns: fluid={value}: expected a number"))
                     })?]
                 }
+                "scale" => {
+                    map.scale = Some(value.parse().ok().filter(|s: &f64| s.is_finite() && *s > 0.0).ok_or_else(|| {
+                        PostError::Invalid(format!(
+                            "--columns: scale={value}: expected a positive factor to m (0.001 for mm)"
+                        ))
+                    })?)
+                }
                 other => {
                     return Err(PostError::Invalid(format!(
-                        "--columns: unknown key {other:?} (expected x, y, vx, vy, p, rho, id, kind, fluid)"
+                        "--columns: unknown key {other:?} (expected x, y, vx, vy, p, rho, id, kind, fluid, scale)"
                     )));
                 }
             }

@@ -18,7 +18,57 @@ pub use table::{read_csv_dump, read_dualsphysics_csv};
 pub use vtk::read_vtk_dump;
 
 use crate::{PostError, Segment, Snapshot, Walls};
+use std::io::BufRead;
 use std::path::{Path, PathBuf};
+
+/// The longest line the text readers accept, bytes. A dump row or header
+/// is well under 1 kB; a longer line (a binary file, a 2 GB header) is
+/// refused after this many bytes instead of being read into memory.
+pub const MAX_LINE_BYTES: usize = 1 << 20;
+
+/// The first `max_lines` lines of a text file (without their `\n` or
+/// `\r\n`), each read with a bound of `max_line` bytes: a longer line is an
+/// error naming its line number, and no more than `max_line + 2` bytes of
+/// it are ever held.
+pub(crate) fn read_lines(
+    path: &Path,
+    max_line: usize,
+    max_lines: usize,
+) -> Result<Vec<String>, PostError> {
+    let file = std::fs::File::open(path).map_err(|e| PostError::io(path, e))?;
+    let mut reader = std::io::BufReader::new(file);
+    let mut lines = Vec::new();
+    let mut buf = Vec::new();
+    while lines.len() < max_lines {
+        buf.clear();
+        // Room for the line, its `\r\n` and one byte that tells it is longer.
+        let n = std::io::Read::take(&mut reader, max_line as u64 + 2)
+            .read_until(b'\n', &mut buf)
+            .map_err(|e| PostError::io(path, e))?;
+        if n == 0 {
+            break;
+        }
+        if buf.last() == Some(&b'\n') {
+            buf.pop();
+            if buf.last() == Some(&b'\r') {
+                buf.pop();
+            }
+        }
+        let number = lines.len() + 1;
+        if buf.len() > max_line {
+            return Err(PostError::input(
+                path,
+                format!(
+                    "line {number}: longer than {max_line} bytes: expected a text table (is this a binary file?)"
+                ),
+            ));
+        }
+        let line = String::from_utf8(std::mem::take(&mut buf))
+            .map_err(|e| PostError::input(path, format!("line {number}: not UTF-8 text: {e}")))?;
+        lines.push(line);
+    }
+    Ok(lines)
+}
 
 /// The format of the dumps of a run directory.
 #[derive(Debug, Clone, PartialEq, Default)]
@@ -36,6 +86,14 @@ pub enum DumpFormat {
 }
 
 impl DumpFormat {
+    /// The column mapping of a foreign format that has one.
+    fn columns(&self) -> Option<&ColumnMap> {
+        match self {
+            DumpFormat::Csv(map) | DumpFormat::Vtk(map) => Some(map),
+            DumpFormat::Wetbed | DumpFormat::DualSphysicsCsv => None,
+        }
+    }
+
     /// The file extensions of a foreign run's snapshot files.
     fn extensions(&self) -> &'static [&'static str] {
         match self {
@@ -219,9 +277,55 @@ impl RunSource {
             DumpFormat::Vtk(map) => read_vtk_dump(&dump.path, map)?,
         };
         snap.time = dump.time;
+        if let Some(factor) = self.format.columns().and_then(|m| m.scale) {
+            for v in [&mut snap.x, &mut snap.y, &mut snap.vx, &mut snap.vy] {
+                v.iter_mut().for_each(|v| *v *= factor);
+            }
+        }
         snap.validate(&dump.path)?;
+        check_length_unit(&snap, &dump.path)?;
         Ok(snap)
     }
+}
+
+/// The largest extent of fluid a dump of this dam break can have, m: the
+/// experiment's channel is 9.55 m long and its tank 0.15 m deep, so
+/// positions spread over more than this are in another unit.
+pub const MAX_PLAUSIBLE_EXTENT_M: f64 = 20.0;
+
+/// The usual extent of the fluid, m: the channel water fills the 2 m domain.
+const USUAL_EXTENT_M: f64 = 2.0;
+
+/// Refuses a dump whose fluid spreads over more than
+/// [`MAX_PLAUSIBLE_EXTENT_M`], with the likely unit (mm or cm) and the
+/// `--columns` factor that converts it.
+fn check_length_unit(snap: &Snapshot, path: &Path) -> Result<(), PostError> {
+    let span = |v: &[f64]| {
+        let lo = v.iter().copied().fold(f64::INFINITY, f64::min);
+        let hi = v.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        (lo, hi)
+    };
+    let ((x0, x1), (y0, y1)) = (span(&snap.x), span(&snap.y));
+    let extent = (x1 - x0).max(y1 - y0);
+    if extent.is_nan() || extent <= MAX_PLAUSIBLE_EXTENT_M {
+        return Ok(());
+    }
+    // The unit that brings the extent nearest (in ratio) to the usual 2 m:
+    // mm above the geometric mean of 2 m in mm and in cm, sqrt(2000 x 200).
+    let usual_mm = USUAL_EXTENT_M * 1000.0;
+    let usual_cm = USUAL_EXTENT_M * 100.0;
+    let (unit, factor) = if extent > (usual_mm * usual_cm).sqrt() {
+        ("mm", "0.001")
+    } else {
+        ("cm", "0.01")
+    };
+    Err(PostError::input(
+        path,
+        format!(
+            "x spans {x0:.4}..{x1:.4} and y {y0:.4}..{y1:.4}: expected metres (the dam break is a few m across); \
+             this looks like {unit}: pass --columns ...,scale={factor}"
+        ),
+    ))
 }
 
 /// Reads a `--times` file: one `file time` pair per line (whitespace or a
@@ -231,9 +335,9 @@ pub fn read_times_file(
     dir: &Path,
     files: &[PathBuf],
 ) -> Result<Vec<DumpRef>, PostError> {
-    let text = std::fs::read_to_string(list).map_err(|e| PostError::io(list, e))?;
+    let text = read_lines(list, MAX_LINE_BYTES, usize::MAX)?;
     let mut dumps = Vec::new();
-    for (n, line) in text.lines().enumerate() {
+    for (n, line) in text.iter().enumerate() {
         let line = line.split('#').next().unwrap_or("").trim();
         if line.is_empty() {
             continue;
@@ -278,4 +382,75 @@ pub fn read_times_file(
         return Err(PostError::input(list, "no `file time` lines"));
     }
     Ok(dumps)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn file_with(bytes: &[u8]) -> (tempfile::TempDir, PathBuf) {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("dump.csv");
+        std::fs::write(&path, bytes).unwrap();
+        (dir, path)
+    }
+
+    /// With a bound of 8 bytes: `12345678\n` (8 + newline) is a whole line,
+    /// `123456789` on line 2 is one byte too long.
+    #[test]
+    fn a_line_over_the_bound_is_refused_with_its_number() {
+        let (_dir, path) = file_with(b"12345678\r\n123456789\nx\n");
+        let err = read_lines(&path, 8, usize::MAX).unwrap_err().to_string();
+        assert!(err.contains("line 2: longer than 8 bytes"), "{err}");
+        let (_dir, path) = file_with(b"12345678\r\n12345678");
+        assert_eq!(
+            read_lines(&path, 8, usize::MAX).unwrap(),
+            ["12345678", "12345678"]
+        );
+    }
+
+    fn snapshot(x: Vec<f64>, y: Vec<f64>) -> Snapshot {
+        let n = x.len();
+        Snapshot {
+            time: 0.0,
+            id: (0..n as u32).collect(),
+            x,
+            y,
+            vx: vec![0.0; n],
+            vy: vec![0.0; n],
+            p: vec![0.0; n],
+            rho: vec![1000.0; n],
+        }
+    }
+
+    /// 0..1610 is 1.61 m in mm (above sqrt(2000 x 200) = 632); 0..161 is
+    /// 1.61 m in cm; 0..9.55 m (the experiment's channel) is metres.
+    #[test]
+    fn lengths_in_mm_or_cm_are_named_with_the_factor() {
+        let path = Path::new("d.csv");
+        let err = check_length_unit(&snapshot(vec![0.0, 1610.0], vec![0.0, 150.0]), path)
+            .unwrap_err()
+            .to_string();
+        assert!(err.contains("x spans 0.0000..1610.0000"), "{err}");
+        assert!(
+            err.contains("looks like mm: pass --columns ...,scale=0.001"),
+            "{err}"
+        );
+        let err = check_length_unit(&snapshot(vec![0.0, 161.0], vec![0.0, 15.0]), path)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            err.contains("looks like cm: pass --columns ...,scale=0.01"),
+            "{err}"
+        );
+        assert!(check_length_unit(&snapshot(vec![0.0, 9.55], vec![0.0, 0.15]), path).is_ok());
+    }
+
+    #[test]
+    fn only_the_lines_asked_for_are_read() {
+        let (_dir, path) = file_with(b"a\nb\n\xff\xfe binary\n");
+        assert_eq!(read_lines(&path, 8, 2).unwrap(), ["a", "b"]);
+        let err = read_lines(&path, 64, usize::MAX).unwrap_err().to_string();
+        assert!(err.contains("line 3: not UTF-8"), "{err}");
+    }
 }

@@ -2,9 +2,11 @@
 //! mapping; and the DualSPHysics PartVTK `-savecsv` layout.
 //!
 //! Parsed by hand, line by line, because the errors must say which line
-//! and column hold the bad cell; the files are small enough.
+//! and column hold the bad cell; every line is read with a bound
+//! ([`MAX_LINE_BYTES`]), so a foreign binary or a 2 GB header line is
+//! refused without being held in memory.
 
-use super::ColumnMap;
+use super::{ColumnMap, MAX_LINE_BYTES, read_lines};
 use crate::{PostError, Snapshot};
 use std::collections::HashMap;
 use std::path::Path;
@@ -13,9 +15,10 @@ use std::path::Path;
 /// blank or a `#` comment is the header; separator `map.separator` or
 /// guessed (`;`, then `,`, then whitespace).
 pub fn read_csv_dump(path: &Path, map: &ColumnMap) -> Result<Snapshot, PostError> {
-    let text = read_text(path)?;
+    let text = read_lines(path, MAX_LINE_BYTES, usize::MAX)?;
     let mut lines = text
-        .lines()
+        .iter()
+        .map(String::as_str)
         .enumerate()
         .filter(|(_, l)| !l.trim().is_empty() && !l.trim_start().starts_with('#'));
     let Some((header_at, header)) = lines.next() else {
@@ -33,11 +36,12 @@ pub fn read_csv_dump(path: &Path, map: &ColumnMap) -> Result<Snapshot, PostError
 /// end in `;`. Returns the time (s) and the fluid particles (Type 3), with
 /// z as the vertical axis.
 pub fn read_dualsphysics_csv(path: &Path) -> Result<(f64, Snapshot), PostError> {
-    let time = dualsphysics_time(path)?;
-    let text = read_text(path)?;
+    let text = read_lines(path, MAX_LINE_BYTES, usize::MAX)?;
+    let time = time_of_lines(path, &text)?;
     let map = ColumnMap::preset(super::Preset::DualSphysics);
     let mut lines = text
-        .lines()
+        .iter()
+        .map(String::as_str)
         .enumerate()
         .skip(2)
         .filter(|(_, l)| !l.trim().is_empty());
@@ -55,8 +59,12 @@ pub fn read_dualsphysics_csv(path: &Path) -> Result<(f64, Snapshot), PostError> 
 /// The time of a DualSPHysics PartVTK CSV: the first value on line 2,
 /// under `TimeStep [s]` on line 1.
 pub fn dualsphysics_time(path: &Path) -> Result<f64, PostError> {
-    let text = read_text(path)?;
-    let mut lines = text.lines();
+    time_of_lines(path, &read_lines(path, MAX_LINE_BYTES, 2)?)
+}
+
+/// The time of a DualSPHysics PartVTK CSV from its first lines.
+fn time_of_lines(path: &Path, lines: &[String]) -> Result<f64, PostError> {
+    let mut lines = lines.iter().map(String::as_str);
     let first = lines.next().unwrap_or("");
     if !first.trim_start().starts_with("TimeStep") {
         return Err(PostError::input(
@@ -83,11 +91,6 @@ pub fn dualsphysics_time(path: &Path) -> Result<f64, PostError> {
                 format!("line 2, column 1: expected the time in s, found {cell:?}"),
             )
         })
-}
-
-fn read_text(path: &Path) -> Result<String, PostError> {
-    let bytes = std::fs::read(path).map_err(|e| PostError::io(path, e))?;
-    String::from_utf8(bytes).map_err(|e| PostError::input(path, format!("not UTF-8 text: {e}")))
 }
 
 /// Splits a line at the separator, trims blanks and quotes, and drops the
