@@ -341,6 +341,152 @@ fn best_answer(study: &Study) -> Vec<String> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::inputs::{CaseMetrics, TimeMetrics};
+    use crate::study::varying_axes;
+    use crate::table::StudyRow;
+    use serde_json::{Value, json};
+    use std::path::PathBuf;
+
+    /// A finished case with `params`, a mean error, a noise and fronts
+    /// (sim, exp) at t_exp = 0.2 and 0.3 s.
+    fn case(id: &str, params: Value, error: f64, noise: f64, fronts: [(f64, f64); 2]) -> Case {
+        let per_time = [0.2, 0.3]
+            .iter()
+            .zip(fronts)
+            .map(|(&t, (sim, exp))| TimeMetrics {
+                t_exp: t,
+                t_sim: t - 0.043,
+                front_sim: Some(sim),
+                front_exp: Some(exp),
+                ..TimeMetrics::default()
+            })
+            .collect();
+        Case {
+            row: StudyRow {
+                case_id: id.to_owned(),
+                status: "ok".to_owned(),
+                failure: None,
+                params: serde_json::from_value(params).unwrap(),
+                particles: 1000,
+                steps: 100,
+                wall_time_s: 1.0,
+                mean_error: Some(error),
+                mean_error_low: Some(error - 0.01),
+                mean_error_high: Some(error + 0.02),
+                pressure_noise_pa: Some(noise),
+                errors: vec![error, error],
+                fronts: fronts.iter().map(|f| f.0).collect(),
+                t_exp: vec![0.2, 0.3],
+            },
+            post_dir: PathBuf::new(),
+            metrics: Some(CaseMetrics {
+                mean_error: Some(error),
+                per_time,
+                ..CaseMetrics::default()
+            }),
+            run: None,
+        }
+    }
+
+    fn study(cases: Vec<Case>) -> Study {
+        Study {
+            dir: PathBuf::new(),
+            axes: varying_axes(&cases),
+            cases,
+            pairs: Vec::new(),
+            reference: None,
+            depth: Some(0.038),
+            shift: 0.043,
+            warnings: Vec::new(),
+        }
+    }
+
+    /// Penalty fronts lead by 5 cm at res 4 (1.05 vs 1.00, 1.25 vs 1.20)
+    /// and 3 cm at res 6; DBC by 1 cm at both: means 4 cm and 1 cm over 2
+    /// pairs, still ahead, so reduced but not removed. The modern preset's
+    /// 0.10 beats the penalty configuration's best (0.12) but not DBC's
+    /// (0.09): 1 of 2, and beyond both bands for none (0.12 + 0.02 is not
+    /// below 0.12 - 0.01).
+    #[test]
+    fn the_wall_and_modern_questions_come_from_matched_pairs_and_bests() {
+        let ahead = |d: f64| [(1.0 + d, 1.0), (1.2 + d, 1.2)];
+        let s = study(vec![
+            case(
+                "p4",
+                json!({"walls": "penalty", "res": 4}),
+                0.14,
+                1.0,
+                ahead(0.05),
+            ),
+            case(
+                "p6",
+                json!({"walls": "penalty", "res": 6}),
+                0.12,
+                1.0,
+                ahead(0.03),
+            ),
+            case(
+                "d4",
+                json!({"walls": "dbc", "res": 4}),
+                0.11,
+                1.0,
+                ahead(0.01),
+            ),
+            case(
+                "d6",
+                json!({"walls": "dbc", "res": 6}),
+                0.09,
+                1.0,
+                ahead(0.01),
+            ),
+            case(
+                "m4",
+                json!({"walls": "dbc", "res": 4, "preset": "modern"}),
+                0.10,
+                1.0,
+                ahead(0.0),
+            ),
+        ]);
+        let fronts = fronts_answer(&s);
+        assert_eq!(
+            fronts[0],
+            "Over 2 pairs of cases that differ only in the wall model, the simulated front is on average 4.0 cm ahead of the experiment's with penalty walls and 1.0 cm ahead of it with DBC walls."
+        );
+        assert_eq!(
+            fronts[2],
+            "DBC walls reduce the front-ahead tendency but do not remove it."
+        );
+        let modern = modern_answer(&s);
+        assert!(
+            modern[0].starts_with("The modern preset's best mean error is 10.0 % (band 9.0 to 12.0 %) (m4). It is lower than the best mean error (over resolution) of 1 of the 2 configurations of the paper's model, and lower beyond both error bands for 0 of them."),
+            "{}",
+            modern[0]
+        );
+        assert!(
+            modern[1].starts_with("The modern preset does not beat every configuration"),
+            "{}",
+            modern[1]
+        );
+    }
+
+    /// Noise 1e5 and 2e5 Pa at c0 = 1484, 1e3 and 2e3 Pa at c0 = 12.1 (res
+    /// 4 and 6): two pairs, means 150,000 and 1,500 Pa, ratio 100.
+    #[test]
+    fn the_noise_question_compares_cases_that_differ_only_in_c0() {
+        let still = [(1.0, 1.0), (1.2, 1.2)];
+        let s = study(vec![
+            case("a", json!({"c0": 1484.0, "res": 4}), 0.1, 1e5, still),
+            case("b", json!({"c0": 1484.0, "res": 6}), 0.1, 2e5, still),
+            case("c", json!({"c0": 12.1, "res": 4}), 0.1, 1e3, still),
+            case("d", json!({"c0": 12.1, "res": 6}), 0.1, 2e3, still),
+        ]);
+        assert_eq!(
+            noise_answer(&s),
+            [
+                "c0 = 1484 against c0 = 12.1: mean noise 150000 Pa against 1500 Pa over 2 pairs that differ only in c0, a ratio of 100.00."
+            ]
+        );
+    }
 
     /// The simulated front x = 1 + 2 t_sim, sampled at t_exp = 0.2, 0.3,
     /// 0.4 s with the shift 0.043 s (t_sim 0.157, 0.257, 0.357: x = 1.314,

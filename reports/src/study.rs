@@ -156,7 +156,7 @@ fn usable<T>(read: Result<Option<T>, ReportError>, warnings: &mut Vec<String>) -
 }
 
 /// The parameters whose values differ between `cases`.
-fn varying_axes(cases: &[Case]) -> Vec<Axis> {
+pub(crate) fn varying_axes(cases: &[Case]) -> Vec<Axis> {
     let names: std::collections::BTreeSet<&String> =
         cases.iter().flat_map(|c| c.row.params.keys()).collect();
     names
