@@ -4,7 +4,8 @@
 //!
 //! drho_i/dt = (Eq. (1)) + delta h c0 sum_j psi_ij . grad_i W_ij V_j, with
 //! psi_ij = 2 (rho_j - rho_i) x_ji / |x_ji|^2 and x_ji = x_j - x_i
-//! (Molteni and Colagrossi 2009, Eq. (6)-(7)). The direction matters: with
+//! (Molteni and Colagrossi 2009, Comput. Phys. Commun. 180, 861-872).
+//! The direction matters: with
 //! x_ij = x_i - x_j in place of x_ji the term would sharpen density jumps
 //! instead of smoothing them (the test `a_density_bump_is_smoothed` proves
 //! the sign). With grad_i W_ij = x_ij F (F = (dW/dr)/r < 0) the pair term is
@@ -42,7 +43,7 @@ pub struct Molteni {
     pub delta_c0: f64,
 }
 
-/// Molteni and Colagrossi (2009), Eq. (6)-(7), for one pair:
+/// Molteni and Colagrossi (2009), for one pair:
 /// delta h c0 psi_ij . grad_i W_ij V_j = 2 delta h c0 (rho_i - rho_j) F V_j,
 /// kg/(m^3 s). `delta_c0` in m/s, `h` (hbar) in m, densities in kg/m^3,
 /// `f` = (dW/dr)/r in 1/m^4, `vol_j` = m_j/rho_j in m^2.
@@ -74,7 +75,7 @@ pub struct Fourtakas {
 /// rho^H_ji = rho^H_j - rho^H_i, kg/m^3: the density difference of
 /// hydrostatic rest between j and i, i.e. the EOS's density change for the
 /// hydrostatic pressure difference rho0 g (y_i - y_j) (Fourtakas et al.
-/// 2019, Eq. (15)-(16)), to first order: rho0 g (y_i - y_j) / c0^2, c0 the
+/// 2019), to first order: rho0 g (y_i - y_j) / c0^2, c0 the
 /// sound speed at rho0. First order is exact for the linear (Morris) EOS;
 /// for Tait the neglected relative term is (gamma - 1)/(2 gamma) rho0 g
 /// |y_ij| / B, below 1e-2 of a term that is itself a fraction 1e-3 of rho0
@@ -85,7 +86,7 @@ pub fn hydrostatic_density_difference(gradient: f64, dy: f64) -> f64 {
     gradient * dy
 }
 
-/// Fourtakas et al. (2019), Eq. (14)-(16), for one pair:
+/// Fourtakas et al. (2019, Comput. Fluids 190, 346-361), for one pair:
 /// delta h c0 psi_ij . grad_i W_ij V_j with psi_ij = 2 rho^T_ji x_ji / |x_ji|^2,
 /// rho^T_ji = (rho_j - rho_i) - rho^H_ji; that is
 /// -2 delta h c0 rho^T_ji F V_j, kg/(m^3 s). Units as [`molteni_rate`];
