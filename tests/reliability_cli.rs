@@ -14,6 +14,14 @@
 //! would document a defect of a reader that is not fixed yet (CI skips it);
 //! the eleven such defects found with this file are fixed, and their tests
 //! now run as regression tests.
+//!
+//! Further down: wetbed's own runs with a broken Parquet dump (empty,
+//! truncated, a missing column, a non-numeric column) or run.json (dumps
+//! out of time order, truncated, a wrong type), Stoker times out of order,
+//! VTK dumps (empty, truncated, a missing array, a non-numeric value), CSV
+//! dumps in mm (refused with the guess, read with `scale=0.001`) and with a
+//! 2 MiB header line (a bounded read), more matrix and run.json case
+//! defects, and `wetbed run --resume` with bad checkpoints.
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
@@ -809,4 +817,358 @@ fn resume_of_an_empty_directory_is_bad_input_and_of_a_finished_run_does_nothing(
         String::from_utf8_lossy(&out.stdout).contains("the run is finished; nothing to resume")
     );
     assert_eq!(std::fs::read(run.join("run.json")).unwrap(), before);
+}
+
+// ---------------------------------------------------------------------------
+// wetbed post on wetbed runs: broken Parquet dumps and run.json
+
+/// A 0.05 s run at res 2 (310 particles) with dumps at 0 and 0.05 s, also
+/// as VTK; returns the run directory.
+fn tiny_run(dir: &Path) -> PathBuf {
+    let run = dir.join("run");
+    let out = output(
+        wetbed(&[
+            "run",
+            "--quiet",
+            "--depth",
+            "0.038",
+            "--res",
+            "2",
+            "--eos",
+            "morris",
+            "--c0",
+            "12.1",
+            "--t-end",
+            "0.05",
+            "--dump-every",
+            "0",
+            "--vtk",
+        ])
+        .arg("--out")
+        .arg(&run),
+    );
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    run
+}
+
+/// `wetbed post RUN` judged at t_sim = 0.05 s (Stoker at 0.093 s, shift 0.043 s).
+fn post_run(run: &Path) -> Output {
+    output(wetbed(&["post", "--reference", "stoker:0.093", "--shift", "0.043"]).arg(run))
+}
+
+/// The dump at 0.05 s replaced by `bytes` must be refused naming it, and
+/// leave no metrics.
+fn assert_dump_rejected(bytes: &[u8], place: Option<&str>) {
+    let dir = tempfile::tempdir().unwrap();
+    let run = tiny_run(dir.path());
+    let dump = run.join("dumps/00001.parquet");
+    std::fs::write(&dump, bytes).unwrap();
+    assert_bad_input(&post_run(&run), &dump, place);
+    assert!(!run.join("post/metrics.json").exists());
+}
+
+/// The real dump at 0.05 s, rewritten through polars with `edit`.
+fn edited_dump(edit: impl Fn(polars::prelude::DataFrame) -> polars::prelude::DataFrame) -> Vec<u8> {
+    use polars::prelude::*;
+    let dir = tempfile::tempdir().unwrap();
+    let run = tiny_run(dir.path());
+    let file = std::fs::File::open(run.join("dumps/00001.parquet")).unwrap();
+    let mut frame = edit(ParquetReader::new(file).finish().unwrap());
+    let mut bytes = Vec::new();
+    ParquetWriter::new(&mut bytes).finish(&mut frame).unwrap();
+    bytes
+}
+
+#[test]
+fn tiny_run_is_post_processed() {
+    let dir = tempfile::tempdir().unwrap();
+    let run = tiny_run(dir.path());
+    let out = post_run(&run);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
+#[test]
+fn parquet_empty_file() {
+    assert_dump_rejected(b"", Some("not a readable Parquet dump"));
+}
+
+#[test]
+fn parquet_truncated_file() {
+    let whole = edited_dump(|f| f);
+    assert_dump_rejected(
+        &whole[..whole.len() / 2],
+        Some("not a readable Parquet dump"),
+    );
+}
+
+#[test]
+fn parquet_missing_column() {
+    let bytes = edited_dump(|f| f.drop("rho").unwrap());
+    assert_dump_rejected(&bytes, Some("rho"));
+}
+
+#[test]
+fn parquet_non_numeric_column() {
+    use polars::prelude::*;
+    let bytes = edited_dump(|mut f| {
+        let text: Vec<String> = (0..f.height()).map(|i| format!("p{i}")).collect();
+        f.replace("x", Column::new("x".into(), text)).unwrap();
+        f
+    });
+    assert_dump_rejected(&bytes, Some("x"));
+}
+
+/// Line 1 `{`; the dumps list is pretty-printed by the solver, the second
+/// entry's file on its own line: swapping the two times puts dump 1 before
+/// dump 0.
+#[test]
+fn run_json_dumps_out_of_order() {
+    let dir = tempfile::tempdir().unwrap();
+    let run = tiny_run(dir.path());
+    let path = run.join("run.json");
+    let mut json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
+    json["dumps"][1]["time"] = serde_json::json!(0.0);
+    json["dumps"][0]["time"] = serde_json::json!(0.05);
+    let text = serde_json::to_string_pretty(&json).unwrap();
+    let line = text
+        .lines()
+        .position(|l| l.contains("dumps/00001.parquet"))
+        .unwrap()
+        + 1;
+    std::fs::write(&path, text).unwrap();
+    assert_bad_input(
+        &post_run(&run),
+        &path,
+        Some(&format!("line {line}: dump 1")),
+    );
+}
+
+#[test]
+fn run_json_truncated() {
+    let dir = tempfile::tempdir().unwrap();
+    let run = tiny_run(dir.path());
+    let path = run.join("run.json");
+    let text = std::fs::read_to_string(&path).unwrap();
+    std::fs::write(&path, &text[..text.len() / 2]).unwrap();
+    assert_bad_input(&post_run(&run), &path, Some("line "));
+}
+
+#[test]
+fn run_json_wrong_type() {
+    let dir = tempfile::tempdir().unwrap();
+    let run = tiny_run(dir.path());
+    let path = run.join("run.json");
+    let text = std::fs::read_to_string(&path).unwrap();
+    std::fs::write(
+        &path,
+        text.replacen("\"time\": 0.05", "\"time\": \"late\"", 1),
+    )
+    .unwrap();
+    assert_bad_input(&post_run(&run), &path, Some("line "));
+}
+
+#[test]
+fn stoker_times_out_of_order() {
+    let dir = tempfile::tempdir().unwrap();
+    let run = tiny_run(dir.path());
+    let out = output(
+        wetbed(&[
+            "post",
+            "--reference",
+            "stoker:0.093,0.05",
+            "--shift",
+            "0.043",
+        ])
+        .arg(&run),
+    );
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{stderr}");
+    assert!(
+        stderr.contains(
+            "item 2 '0.05' is not after item 1 (0.093 s): list the times in increasing order"
+        ),
+        "{stderr}"
+    );
+}
+
+// ---------------------------------------------------------------------------
+// wetbed post --format vtk
+
+/// The tiny run's two .vtp dumps in a folder of their own with a times file;
+/// `edit` may replace the second one's bytes.
+fn post_vtk(
+    edit: impl Fn(&[u8]) -> Vec<u8>,
+    columns: &str,
+) -> (Output, PathBuf, tempfile::TempDir) {
+    let dir = tempfile::tempdir().unwrap();
+    let run = tiny_run(dir.path());
+    let vtk = dir.path().join("vtk");
+    std::fs::create_dir(&vtk).unwrap();
+    for k in 0..2 {
+        let bytes = std::fs::read(run.join(format!("dumps/0000{k}.vtp"))).unwrap();
+        let bytes = if k == 1 { edit(&bytes) } else { bytes };
+        std::fs::write(vtk.join(format!("{k}.vtp")), bytes).unwrap();
+    }
+    let times = write(dir.path(), "times.txt", "0.vtp 0\n1.vtp 0.05\n");
+    let out = output(
+        wetbed(&[
+            "post",
+            "--format",
+            "vtk",
+            "--columns",
+            columns,
+            "--tank",
+            "0,2",
+        ])
+        .args(["--reference", "stoker:0.093", "--shift", "0.043", "--times"])
+        .arg(&times)
+        .arg(&vtk),
+    );
+    (out, vtk.join("1.vtp"), dir)
+}
+
+const VTK_COLUMNS: &str = "x=points[0],y=points[1],kind=kind,fluid=0";
+
+#[test]
+fn vtk_valid_is_read() {
+    let (out, _, _dir) = post_vtk(<[u8]>::to_vec, VTK_COLUMNS);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
+#[test]
+fn vtk_empty_file() {
+    let (out, file, _dir) = post_vtk(|_| Vec::new(), VTK_COLUMNS);
+    assert_bad_input(&out, &file, Some("not a readable VTK file"));
+}
+
+#[test]
+fn vtk_truncated_file() {
+    let (out, file, _dir) = post_vtk(|b| b[..b.len() / 2].to_vec(), VTK_COLUMNS);
+    assert_bad_input(&out, &file, Some("not a readable VTK file"));
+}
+
+/// The second file's `p` array renamed `q`, the mapping asking for `p`.
+#[test]
+fn vtk_missing_array() {
+    let rename = |b: &[u8]| {
+        String::from_utf8_lossy(b)
+            .replace("Name=\"p\"", "Name=\"q\"")
+            .into_bytes()
+    };
+    let (out, file, _dir) = post_vtk(rename, &format!("{VTK_COLUMNS},p=p"));
+    assert_bad_input(&out, &file, Some("no point-data array \"p\""));
+}
+
+/// A legacy ASCII file whose second point has `abc` for its y.
+#[test]
+fn vtk_non_numeric_value() {
+    let legacy = "# vtk DataFile Version 3.0\nwetbed\nASCII\nDATASET POLYDATA\nPOINTS 2 double\n0.4 0.01 0\n0.41 abc 0\n";
+    let (out, file, _dir) = post_vtk(|_| legacy.as_bytes().to_vec(), VTK_COLUMNS);
+    assert_bad_input(&out, &file, None);
+}
+
+// ---------------------------------------------------------------------------
+// Units and bounded reads (CSV dumps)
+
+/// The lattice of `lattice_csv` with x and y in mm.
+fn lattice_csv_in_mm() -> String {
+    let mut text = String::from("id,x,y,vx,vy,p,rho,kind\n");
+    for line in lattice_csv().lines().skip(1) {
+        let c: Vec<&str> = line.split(',').collect();
+        let mm = |v: &str| v.parse::<f64>().unwrap() * 1000.0;
+        text.push_str(&format!(
+            "{},{},{},0,0,0,1000,0\n",
+            c[0],
+            mm(c[1]),
+            mm(c[2])
+        ));
+    }
+    text
+}
+
+#[test]
+fn csv_in_mm_is_refused_with_the_guess() {
+    // The lattice spans x 0.4025..0.5975 m, y 0.0025..0.0175 m: in mm its
+    // extent is 195, below sqrt(2000 x 200) = 632, so the guess must come
+    // from a wider spread: add one particle at x = 1610 mm.
+    let mut csv = lattice_csv_in_mm();
+    csv.push_str("160,1610,2.5,0,0,0,1000,0\n");
+    assert_csv_rejected(&csv, Some("looks like mm: pass --columns ...,scale=0.001"));
+}
+
+#[test]
+fn csv_in_mm_with_the_scale_is_read() {
+    let dir = tempfile::tempdir().unwrap();
+    write(dir.path(), "a.csv", &lattice_csv_in_mm());
+    let times = write(dir.path(), "times.txt", "a.csv 0.15\n");
+    let args = [
+        "post",
+        "--format",
+        "csv",
+        "--columns",
+        "x=x,y=y,id=id,kind=kind,fluid=0,scale=0.001",
+        "--shift",
+        "0",
+        "--reference",
+        "stoker:0.15",
+        "--tank",
+        "0,2",
+        "--times",
+    ];
+    let out = output(wetbed(&args).arg(&times).arg(dir.path()));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
+/// A 2 MiB header line: refused at the 1 MiB bound, without reading it all.
+#[test]
+fn csv_huge_header_line_is_a_bounded_read() {
+    let mut csv = "x".repeat(2 << 20);
+    csv.push('\n');
+    csv.push_str(&lattice_csv());
+    assert_csv_rejected(&csv, Some("line 1: longer than 1048576 bytes"));
+}
+
+// ---------------------------------------------------------------------------
+// More matrix and case-file defects
+
+#[test]
+fn matrix_axis_values_not_a_list() {
+    assert_matrix_rejected(
+        &MATRIX.replace("[\"morris\", \"tait\"]", "\"morris\""),
+        Some(":7:"),
+    );
+}
+
+#[test]
+fn matrix_unknown_case_key() {
+    assert_matrix_rejected(&MATRIX.replace("c0 = 12.1", "q3 = 1.0"), Some("q3"));
+}
+
+#[test]
+fn case_run_json_truncated() {
+    let text = "{\n  \"case\": {\n    \"res\": 4,\n";
+    assert_case_rejected("run.json", text, Some("line 4"));
+}
+
+#[test]
+fn case_run_json_wrong_type() {
+    let text = "{\n  \"case\": {\n    \"res\": \"four\"\n  }\n}\n";
+    assert_case_rejected("run.json", text, Some("line 3"));
 }
