@@ -3,20 +3,22 @@
 //! --dry-run` can say what the physical-c0 cases cost before they start.
 //!
 //! The estimate covers the simulation only (not the dumps or the
-//! post-processing, about a second per case) and counts fluid particles
-//! only (dynamic boundary particles add to it).
+//! post-processing, about a second per case). Its particles are the
+//! solver's own initial set (`Simulation::new`), dynamic boundary particles
+//! included: they take part in the pair loop.
 
 use std::fmt::Write as _;
 
 use serde::Serialize;
 use serde_json::Value;
 use wetbed_solver::constants::{GRAVITY, H0_OVER_D0, TANK_DEPTH};
+use wetbed_solver::particles::kind;
 use wetbed_solver::timestep::courant_step;
-use wetbed_solver::{CaseConfig, Geometry, IntegratorKind};
+use wetbed_solver::{CaseConfig, Geometry, IntegratorKind, Simulation};
 
 use super::matrix::Case;
 
-/// CPU seconds per fluid particle per step of the first-order scheme (two
+/// CPU seconds per particle per step of the first-order scheme (two
 /// passes of the pair loop per step). Measured on this project's 2-core
 /// machine with `wetbed bench solver --threads 1 --steps 300 --json`
 /// (res 10, depth 0.018 m, 26,513 particles, cubic spline, penalty walls):
@@ -32,7 +34,7 @@ const MEASURED_PASSES: f64 = 2.0;
 /// What one case costs.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct CostEstimate {
-    /// Fluid particles of the initial lattice.
+    /// Particles of the initial state: fluid, wall and gate.
     pub particles: usize,
     /// Time steps to `t_end` at the estimated step.
     pub steps: u64,
@@ -69,18 +71,21 @@ fn pair_passes(integrator: IntegratorKind) -> f64 {
     }
 }
 
-/// The cost of `case`: its fluid particles (the solver's own lattice), the
-/// steps to `t_end` at [`estimated_time_step`], and the CPU time at
-/// [`CPU_S_PER_PARTICLE_STEP`] scaled by the integrator's passes.
-pub fn estimate(case: &CaseConfig) -> CostEstimate {
-    let particles = Geometry::dam_break(case.depth).lattice(case.d0()).len();
+/// The cost of `case`: its particles (the solver's initial state of the
+/// dam break, wall particles included), the steps to `t_end` at
+/// [`estimated_time_step`], and the CPU time at [`CPU_S_PER_PARTICLE_STEP`]
+/// scaled by the integrator's passes. Fails on a case the solver rejects.
+pub fn estimate(case: &CaseConfig) -> Result<CostEstimate, String> {
+    let sim = Simulation::new(case, &Geometry::dam_break(case.depth)).map_err(|e| e.to_string())?;
+    let p = sim.particles();
+    let particles = p.count(kind::FLUID) + p.count(kind::WALL) + p.count(kind::GATE);
     let steps = (case.t_end / estimated_time_step(case)).ceil() as u64;
     let passes = pair_passes(case.integrator) / MEASURED_PASSES;
-    CostEstimate {
+    Ok(CostEstimate {
         particles,
         steps,
         cpu_s: particles as f64 * steps as f64 * CPU_S_PER_PARTICLE_STEP * passes,
-    }
+    })
 }
 
 /// The `--dry-run` cost table: one line per case (id, particles, steps,
@@ -96,7 +101,7 @@ pub fn cost_table(cases: &[Case]) -> Result<String, String> {
     for case in cases {
         let config: CaseConfig = serde_json::from_value(Value::Object(case.params.clone()))
             .map_err(|e| format!("case {}: {e}", case.id))?;
-        let cost = estimate(&config);
+        let cost = estimate(&config).map_err(|e| format!("case {}: {e}", case.id))?;
         total += cost.cpu_s;
         let _ = writeln!(
             text,
@@ -153,7 +158,7 @@ mod tests {
     /// CPU 1280 x 2337 x 2.8e-7 = 0.8376 s.
     #[test]
     fn the_d38_res4_case_costs_what_the_hand_count_says() {
-        let e = estimate(&d38(4, 12.1));
+        let e = estimate(&d38(4, 12.1)).unwrap();
         assert_eq!((e.particles, e.steps), (1280, 2337));
         assert!((e.cpu_s - 1280.0 * 2337.0 * 2.8e-7).abs() < 1e-12);
     }
@@ -162,15 +167,27 @@ mod tests {
     /// steps; leap-frog doubles the CPU time per step.
     #[test]
     fn physical_c0_costs_a_hundred_times_more_and_leapfrog_twice() {
-        let reduced = estimate(&d38(4, 12.1));
-        let physical = estimate(&d38(4, 1484.0));
+        let reduced = estimate(&d38(4, 12.1)).unwrap();
+        let physical = estimate(&d38(4, 1484.0)).unwrap();
         let ratio = physical.steps as f64 / reduced.steps as f64;
         assert!((ratio - 102.3).abs() < 0.1, "{ratio}");
         let leapfrog = estimate(&CaseConfig {
             integrator: IntegratorKind::Leapfrog,
             ..d38(4, 12.1)
-        });
+        })
+        .unwrap();
         assert!((leapfrog.cpu_s - 2.0 * reduced.cpu_s).abs() < 1e-12);
+    }
+
+    /// DBC walls add their particles (the res-4 run of the open-questions
+    /// matrix recorded 1,268 fluid, 855 wall and 93 gate particles: 2,216).
+    #[test]
+    fn dynamic_boundary_particles_count() {
+        let dbc = CaseConfig {
+            walls: wetbed_solver::WallKind::Dbc,
+            ..d38(4, 12.1)
+        };
+        assert_eq!(estimate(&dbc).unwrap().particles, 1268 + 855 + 93);
     }
 
     #[test]
