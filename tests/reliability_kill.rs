@@ -4,9 +4,10 @@
 //! kill. After each kill every file they left must be whole: each run.json,
 //! study-case.json and metrics.json parses, each Parquet file (dumps, grids,
 //! the study table) reads, each CSV reads and ends with a newline, a
-//! checkpoint passes its checksum. At the end the resumed run's dumps are
-//! byte for byte those of an uninterrupted run (and its run.json lists the
-//! same dumps at the same times after the same number of steps), and the
+//! checkpoint passes its checksum. At the end every file of the resumed
+//! run (dumps, probe record) is byte for byte that of an uninterrupted run,
+//! and its run.json lists the same dumps at the same times after the same
+//! number of steps; and the
 //! killed study's table equals an uninterrupted study's except for the
 //! wall-time column.
 
@@ -152,8 +153,8 @@ fn temporary_files(dir: &Path) -> Vec<PathBuf> {
 }
 
 /// res 4 at d = 38 mm (1,280 particles), reduced c0, leap-frog with a
-/// dynamic h (every state field matters), 16 dumps, a checkpoint every
-/// 0.01 s: about a second uninterrupted.
+/// dynamic h (every state field matters), 11 dumps, a checkpoint every
+/// 0.01 s: under a second uninterrupted.
 const RUN_FLAGS: &[&str] = &[
     "run",
     "--quiet",
@@ -170,7 +171,7 @@ const RUN_FLAGS: &[&str] = &[
     "--h",
     "dynamic",
     "--t-end",
-    "0.3",
+    "0.2",
     "--dump-every",
     "0.02",
     "--checkpoint-every",
@@ -232,10 +233,20 @@ fn a_run_killed_20_times_and_resumed_writes_the_dumps_of_an_uninterrupted_run() 
     assert_eq!(a.dumps, b.dumps, "run.json lists other dumps");
     assert_eq!(a.steps, b.steps);
     assert_eq!(a.case, b.case);
-    for dump in &a.dumps {
-        let left = std::fs::read(whole.join(&dump.file)).unwrap();
-        let right = std::fs::read(killed.join(&dump.file)).unwrap();
-        assert!(left == right, "{} differs after the kills", dump.file);
+    // Every file but run.json (its wall time differs): the dumps, and
+    // whatever else a run writes (the pressure probe's record).
+    let results = |dir: &Path| -> Vec<PathBuf> {
+        files_under(dir)
+            .into_iter()
+            .map(|p| p.strip_prefix(dir).unwrap().to_path_buf())
+            .filter(|p| p != Path::new("run.json"))
+            .collect()
+    };
+    assert_eq!(results(&killed), results(&whole));
+    for file in results(&whole) {
+        let left = std::fs::read(whole.join(&file)).unwrap();
+        let right = std::fs::read(killed.join(&file)).unwrap();
+        assert!(left == right, "{} differs after the kills", file.display());
     }
     assert!(
         !killed.join(wetbed_solver::run::CHECKPOINT_FILE).exists(),
