@@ -147,6 +147,11 @@ impl<'a> Page<'a> {
         );
     }
 
+    /// A sub-heading inside a section.
+    pub fn subheading(&mut self, text: &str) {
+        let _ = writeln!(self.out, "<h3>{}</h3>", escape(text));
+    }
+
     /// A paragraph of text.
     pub fn paragraph(&mut self, text: &str) {
         let _ = writeln!(self.out, "<p>{}</p>", escape(text));
@@ -236,11 +241,17 @@ impl<'a> Page<'a> {
         if row.is_ok() {
             let _ = writeln!(
                 self.out,
-                "<p>Mean error {} %, {} particles, {} steps, {} s wall time.</p>",
+                "<p>Mean error {} % (error band {}), {} particles, {} steps, {} s wall time, pressure noise at the probe {} Pa.</p>",
                 percent(case.mean_error()),
+                case.error_band().map_or("–".to_owned(), |(lo, hi)| format!(
+                    "{} to {} %",
+                    percent(Some(lo)),
+                    percent(Some(hi))
+                )),
                 row.particles,
                 row.steps,
-                number(Some(row.wall_time_s), 1)
+                number(Some(row.wall_time_s), 1),
+                number(row.pressure_noise_pa, 0)
             );
         } else {
             let _ = writeln!(
@@ -272,15 +283,17 @@ impl<'a> Page<'a> {
 
     /// The numbers of every reference time of a case.
     fn time_table(&mut self, per_time: &[TimeMetrics]) {
-        self.out.push_str("<table><tr><th>t_exp (s)</th><th>t_sim (s)</th><th>error (%)</th><th>experiment nodes</th><th>mismatched nodes</th><th>front sim (m)</th><th>front exp (m)</th></tr>\n");
+        self.out.push_str("<table><tr><th>t_exp (s)</th><th>t_sim (s)</th><th>error (%)</th><th>profile moved down (%)</th><th>profile moved up (%)</th><th>experiment nodes</th><th>mismatched nodes</th><th>front sim (m)</th><th>front exp (m)</th></tr>\n");
         for t in per_time {
             let count = |n: Option<u64>| n.map_or("–".to_owned(), |n| n.to_string());
             let _ = writeln!(
                 self.out,
-                "<tr><td>{:.3}</td><td>{:.3}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>",
+                "<tr><td>{:.3}</td><td>{:.3}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>",
                 t.t_exp,
                 t.t_sim,
                 percent(t.error),
+                percent(t.error_down),
+                percent(t.error_up),
                 count(t.exp_nodes),
                 count(t.mismatch_nodes),
                 number(t.front_sim, 3),

@@ -32,6 +32,10 @@ pub struct TimeMetrics {
     pub front_sim: Option<f64>,
     /// Experimental front position, m.
     pub front_exp: Option<f64>,
+    /// Overlap error against the profile moved down by post's profile offset.
+    pub error_down: Option<f64>,
+    /// Overlap error against the profile moved up by it.
+    pub error_up: Option<f64>,
 }
 
 /// The parts of `post/metrics.json` the report uses.

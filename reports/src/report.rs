@@ -227,7 +227,7 @@ pub fn write_report_with(
         ),
         ("Best mean error", &answers.best),
     ] {
-        page.paragraph(title);
+        page.subheading(title);
         page.list(sentences);
     }
     page.section(
