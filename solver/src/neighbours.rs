@@ -12,7 +12,7 @@ use std::ops::Range;
 
 use rayon::prelude::*;
 
-use crate::particles::{Particles, PermuteScratch};
+use crate::particles::{Particles, PermuteScratch, kind::FLUID};
 
 /// The cell-linked list of one step.
 #[derive(Debug, Clone, Default)]
@@ -179,11 +179,15 @@ impl NeighbourList {
 
     /// Builds the list for the current state of `particles`, which `grid`
     /// was rebuilt for (sorted by cell): j is a candidate of i when
-    /// |x_ij| < support hbar_ij + skin. The grid's cells must be at least
+    /// |x_ij| < support hbar_ij + skin and one of them is fluid. The grid's cells must be at least
     /// `support h_max + skin` wide.
     pub fn build(&mut self, grid: &CellGrid, particles: &Particles, support: f64, skin: f64) {
         let n = particles.len();
-        let (x, y, h) = (&particles.x, &particles.y, &particles.h);
+        let (x, y, h, kind) = (&particles.x, &particles.y, &particles.h, &particles.kind);
+        // Wall-wall pairs add nothing to any sum (a wall particle's density
+        // follows its fluid neighbours only, and walls are not accelerated):
+        // leaving them out saves their kernel evaluations.
+        let interacts = |i: usize, k: usize| kind[i] == FLUID || kind[k] == FLUID;
         let blocks: Vec<(Vec<u32>, Vec<u32>)> = (0..n.div_ceil(BLOCK))
             .into_par_iter()
             .map(|b| {
@@ -196,7 +200,7 @@ impl NeighbourList {
                         for k in row {
                             let (dx, dy) = (x[i] - x[k], y[i] - y[k]);
                             let reach = support * 0.5 * (h[i] + h[k]) + skin;
-                            if k != i && dx * dx + dy * dy < reach * reach {
+                            if k != i && dx * dx + dy * dy < reach * reach && interacts(i, k) {
                                 js.push(k as u32);
                             }
                         }
