@@ -262,8 +262,9 @@ fn manifest_finished(dir: &Path) -> bool {
         .is_some_and(|m| m.status == wetbed_solver::RunStatus::Finished)
 }
 
-/// Four tiny cases (res 3, reduced c0, 0.12 s), judged against Stoker at
-/// one time: about 2 s for the whole study.
+/// Four tiny cases (res 3, reduced c0, 0.12 s, a checkpoint every 0.01 s so
+/// that a rerun goes on with the case it was killed in), judged against
+/// Stoker at one time: about 2 s for the whole study.
 const TINY_MATRIX: &str = r#"
 description = "killed 20 times"
 reference = "stoker:0.156"
@@ -275,6 +276,7 @@ res = 3
 c0 = 12.1
 t_end = 0.12
 dump_every = 0.0
+checkpoint_every = 0.01
 
 [[axis]]
 name = "eos"
@@ -353,5 +355,66 @@ fn a_study_killed_20_times_finishes_with_the_table_of_an_uninterrupted_one() {
     assert_eq!(
         temporary_files(&killed.join("cases")),
         Vec::<PathBuf>::new()
+    );
+}
+
+/// One case of the tiny matrix, killed as soon as it has a checkpoint: the
+/// rerun says it resumed it, and its dumps, probe record and table row are
+/// those of the uninterrupted study.
+#[test]
+fn a_study_case_killed_after_its_checkpoint_is_resumed() {
+    let _alone = one_at_a_time();
+    let tmp = tempfile::tempdir().unwrap();
+    let matrix = tmp.path().join("tiny.toml");
+    std::fs::write(&matrix, TINY_MATRIX).unwrap();
+    let one = |out: &Path| {
+        let mut cmd = study(&matrix, out);
+        cmd.args(["--filter", "eos=morris,q=q0.1-0", "--json"]);
+        cmd
+    };
+    let whole = tmp.path().join("whole");
+    run_to_end(&mut one(&whole));
+
+    let killed = tmp.path().join("killed");
+    let case = killed.join("cases/morris_q0.1-0");
+    let mut child = one(&killed).spawn().unwrap();
+    while !case.join(wetbed_solver::run::CHECKPOINT_FILE).exists() {
+        assert!(
+            child.try_wait().unwrap().is_none(),
+            "ended before its first checkpoint"
+        );
+        std::thread::sleep(Duration::from_millis(1));
+    }
+    child.kill().unwrap();
+    child.wait().unwrap();
+    let out = one(&killed).stdout(Stdio::piped()).output().unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let summary: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(
+        (summary["ran"].as_u64(), summary["resumed"].as_u64()),
+        (Some(1), Some(1)),
+        "{summary}"
+    );
+
+    let whole_case = whole.join("cases/morris_q0.1-0");
+    for file in files_under(&whole_case) {
+        let name = file.strip_prefix(&whole_case).unwrap();
+        if name == Path::new("run.json") || name.starts_with("post") {
+            continue;
+        }
+        let resumed = std::fs::read(case.join(name)).unwrap();
+        assert!(
+            std::fs::read(&file).unwrap() == resumed,
+            "{} differs",
+            name.display()
+        );
+    }
+    assert_eq!(
+        table_without_wall_time(&killed),
+        table_without_wall_time(&whole)
     );
 }

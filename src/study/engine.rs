@@ -162,9 +162,23 @@ impl Engine for WetbedEngine {
     fn run(&self, params: &Params, dir: &Path, bar: &ProgressBar) -> Result<(), String> {
         let config = case_config(&Value::Object(params.clone()))?;
         let mut sink = BarSink(bar);
-        wetbed_solver::run_case(&config, dir, &mut sink)
-            .map(|_| ())
-            .map_err(|e| e.to_string())
+        let result = if self.resumable(params, dir) {
+            wetbed_solver::run::resume_run(dir, &mut sink)
+        } else {
+            wetbed_solver::run_case(&config, dir, &mut sink)
+        };
+        result.map(|_| ()).map_err(|e| e.to_string())
+    }
+
+    /// A readable checkpoint of this very case (same parameters, checkpoints
+    /// on): the run goes on from it, bit for bit as if never stopped.
+    fn resumable(&self, params: &Params, dir: &Path) -> bool {
+        let Ok(config) = case_config(&Value::Object(params.clone())) else {
+            return false;
+        };
+        let path = dir.join(wetbed_solver::run::CHECKPOINT_FILE);
+        config.checkpoint_every > 0.0
+            && wetbed_solver::run::Checkpoint::read(&path).is_ok_and(|c| c.case == config)
     }
 
     fn post(&self, dir: &Path, bar: &ProgressBar) -> Result<(), String> {

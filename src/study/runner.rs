@@ -26,8 +26,14 @@ pub trait Engine: Sync {
     fn canonical_case(&self, case: &Value) -> Result<Value, String>;
     /// The post-processing options every case of the study gets, as JSON.
     fn post_key(&self) -> Value;
-    /// Runs the simulation of `params` into the (empty) directory `dir`.
+    /// Runs the simulation of `params` into `dir`: from its checkpoint when
+    /// [`Engine::resumable`] says so, else into the (empty) directory.
     fn run(&self, params: &Params, dir: &Path, bar: &ProgressBar) -> Result<(), String>;
+    /// True when `dir` holds a checkpoint of exactly this case, so that an
+    /// interrupted run can go on instead of starting again.
+    fn resumable(&self, _params: &Params, _dir: &Path) -> bool {
+        false
+    }
     /// Post-processes the finished run in `dir`.
     fn post(&self, dir: &Path, bar: &ProgressBar) -> Result<(), String>;
 }
@@ -65,6 +71,9 @@ pub enum Action {
     SkippedFailed,
     /// Simulated and post-processed.
     Ran,
+    /// Simulated on from the checkpoint an interrupted run left, then
+    /// post-processed.
+    Resumed,
     /// Only post-processed (the run was current).
     Posted,
 }
@@ -89,6 +98,7 @@ impl CaseOutcome {
             Action::Skipped => "already complete",
             Action::SkippedFailed => "failed before, not retried",
             Action::Ran => "ran",
+            Action::Resumed => "resumed from its checkpoint",
             Action::Posted => "post-processed",
         };
         let status = match (&self.status, &self.failure) {
@@ -109,6 +119,8 @@ pub struct Summary {
     pub skipped: usize,
     /// Cases simulated (and post-processed) now.
     pub ran: usize,
+    /// Of those, the ones that went on from a checkpoint.
+    pub resumed: usize,
     /// Cases only post-processed now.
     pub posted: usize,
     /// Cases that stand failed (now or before).
@@ -141,7 +153,8 @@ impl Summary {
         Summary {
             cases: outcomes.len(),
             skipped: count(Action::Skipped),
-            ran: count(Action::Ran),
+            ran: count(Action::Ran) + count(Action::Resumed),
+            resumed: count(Action::Resumed),
             posted: count(Action::Posted),
             failed: failures.len(),
             failures,
@@ -310,6 +323,7 @@ fn complete_case(
             study.wipe(&dir.join("post"))?;
             Action::Posted
         }
+        CasePlan::Run if engine.resumable(&case.params, &dir) => Action::Resumed,
         CasePlan::Run => {
             study.wipe(&dir)?;
             std::fs::create_dir_all(&dir)?;
@@ -346,7 +360,7 @@ fn compute(
             Ok(Err(why)) => Err(format!("{stage}: {why}")),
             Err(panic) => Err(format!("{stage}: panicked: {}", panic_message(&panic))),
         };
-    if action == Action::Ran {
+    if matches!(action, Action::Ran | Action::Resumed) {
         bar.set_message("running");
         guarded("run", &|| engine.run(&case.params, dir, bar))?;
     }
@@ -522,6 +536,46 @@ mod tests {
         let again = run(&study, &engine, false);
         assert_eq!((again.ran, again.skipped), (1, 2));
         assert!(!dir.join("stray.parquet").exists());
+    }
+
+    /// An engine that can resume a case whose directory holds `checkpoint`.
+    struct ResumingEngine(FakeEngine);
+
+    impl Engine for ResumingEngine {
+        fn canonical_case(&self, case: &Value) -> Result<Value, String> {
+            self.0.canonical_case(case)
+        }
+        fn post_key(&self) -> Value {
+            self.0.post_key()
+        }
+        fn run(&self, params: &Params, dir: &Path, bar: &ProgressBar) -> Result<(), String> {
+            self.0.run(params, dir, bar)
+        }
+        fn resumable(&self, _: &Params, dir: &Path) -> bool {
+            dir.join("checkpoint").is_file()
+        }
+        fn post(&self, dir: &Path, bar: &ProgressBar) -> Result<(), String> {
+            self.0.post(dir, bar)
+        }
+    }
+
+    #[test]
+    fn an_interrupted_case_with_a_checkpoint_is_resumed_not_wiped() {
+        let tmp = tempfile::tempdir().unwrap();
+        let study = StudyDir::new(tmp.path());
+        run(&study, &FakeEngine::new(), false);
+        let dir = study.case_dir("res2");
+        fs::write(dir.join("run.json"), r#"{"status":"running","case":{}}"#).unwrap();
+        fs::write(dir.join("checkpoint"), "state").unwrap();
+        let engine = ResumingEngine(FakeEngine::new());
+        let par = Parallelism::new(Some(1), 1, 3);
+        let progress = MultiProgress::with_draw_target(indicatif::ProgressDrawTarget::hidden());
+        let outcomes =
+            run_cases(&study, &cases(), &engine, par, false, &progress, &|_| {}).unwrap();
+        let summary = Summary::of(&outcomes);
+        assert_eq!((summary.ran, summary.resumed, summary.skipped), (1, 1, 2));
+        assert!(dir.join("checkpoint").is_file(), "the directory was wiped");
+        assert_eq!(engine.0.runs.load(Ordering::SeqCst), 1);
     }
 
     #[test]
