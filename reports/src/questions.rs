@@ -12,7 +12,7 @@
 use serde::Serialize;
 
 use crate::convergence::configuration;
-use crate::noise::{case_noise, varying_noise_params};
+use crate::noise::{case_noise, noise_groups, varying_noise_params};
 use crate::study::{Case, Study, short_value, value_text};
 
 /// The paper's mean error range for d = 18 mm (its section 4, Figure 9).
@@ -227,7 +227,7 @@ fn modern_answer(study: &Study) -> Vec<String> {
     }
     if configurations.is_empty() {
         return vec![format!(
-            "The modern preset's best mean error is {} ({}); there is no finished case of the paper's model to compare with: not enough cases.",
+            "The modern preset's best mean error is {}, case {}; there is no finished case of the paper's model to compare with: not enough cases.",
             error_with_band(modern),
             modern.row.case_id
         )];
@@ -263,7 +263,7 @@ fn modern_answer(study: &Study) -> Vec<String> {
     };
     vec![
         format!(
-            "The modern preset's best mean error is {} ({}). It is lower than the best mean error (over resolution) of {beaten} of the {} configurations of the paper's model, and lower beyond both error bands for {beyond_band} of them.",
+            "The modern preset's best mean error is {}, case {}. It is lower than the best mean error (over resolution) of {beaten} of the {} configurations of the paper's model, and lower beyond both error bands for {beyond_band} of them.",
             error_with_band(modern),
             modern.row.case_id,
             bests.len()
@@ -287,7 +287,14 @@ fn noise_answer(study: &Study) -> Vec<String> {
     if params.is_empty() {
         return vec!["Pressure noise: not enough cases (c0, density diffusion, delta and the Shepard filter do not vary in this study).".to_owned()];
     }
-    let mut text = Vec::new();
+    let groups: Vec<String> = noise_groups(study)
+        .iter()
+        .map(|g| format!("{}: {:.0} Pa ({} cases)", g.label, g.mean_pa, g.cases.len()))
+        .collect();
+    let mut text = vec![format!(
+        "Mean noise per group (groups may differ in more than one parameter): {}.",
+        groups.join("; ")
+    )];
     for param in params {
         let values: Vec<String> = study
             .axis(param)
@@ -458,7 +465,7 @@ mod tests {
         );
         let modern = modern_answer(&s);
         assert!(
-            modern[0].starts_with("The modern preset's best mean error is 10.0 % (band 9.0 to 12.0 %) (m4). It is lower than the best mean error (over resolution) of 1 of the 2 configurations of the paper's model, and lower beyond both error bands for 0 of them."),
+            modern[0].starts_with("The modern preset's best mean error is 10.0 % (band 9.0 to 12.0 %), case m4. It is lower than the best mean error (over resolution) of 1 of the 2 configurations of the paper's model, and lower beyond both error bands for 0 of them."),
             "{}",
             modern[0]
         );
@@ -483,6 +490,7 @@ mod tests {
         assert_eq!(
             noise_answer(&s),
             [
+                "Mean noise per group (groups may differ in more than one parameter): c0 = 12.1: 1500 Pa (2 cases); c0 = 1484: 150000 Pa (2 cases).",
                 "c0 = 1484 against c0 = 12.1: mean noise 150000 Pa against 1500 Pa over 2 pairs that differ only in c0, a ratio of 100.00."
             ]
         );
