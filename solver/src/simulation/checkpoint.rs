@@ -551,6 +551,45 @@ mod tests {
         assert!(err.contains("elements, the case has"), "{err}");
     }
 
+    /// Framed with a valid header and CRC, garbage payloads reach the
+    /// decoder: every one (seeded xorshift bytes, 0 to 4 kB, and huge length
+    /// prefixes) must be an error, never a panic.
+    #[test]
+    fn garbage_with_a_valid_checksum_is_an_error() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join(CHECKPOINT_FILE);
+        let mut seed = 0x9e37_79b9_7f4a_7c15u64;
+        let mut byte = || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 32) as u8
+        };
+        let mut payloads: Vec<Vec<u8>> = (0..64)
+            .map(|k| (0..k * 64).map(|_| byte()).collect())
+            .collect();
+        payloads.push(u64::MAX.to_le_bytes().repeat(4));
+        let (_dir2, _p, real) = written();
+        payloads.push(real[HEADER_LEN..real.len() - 4 - 1000].to_vec());
+        for payload in payloads {
+            let mut file = MAGIC.to_vec();
+            file.extend_from_slice(&FORMAT_VERSION.to_le_bytes());
+            file.extend_from_slice(&(payload.len() as u64).to_le_bytes());
+            file.extend_from_slice(&payload);
+            file.extend_from_slice(&crc32fast::hash(&payload).to_le_bytes());
+            std::fs::write(&path, &file).unwrap();
+            let outcome = Checkpoint::read(&path).and_then(|c| {
+                c.restore(&Geometry::dam_break(c.case.depth), &path)
+                    .map(|_| ())
+            });
+            assert!(
+                outcome.is_err(),
+                "a {}-byte garbage payload was accepted",
+                payload.len()
+            );
+        }
+    }
+
     #[test]
     fn duplicated_ids_are_not_a_permutation() {
         assert!(valid_permutation(&[2, 0, 1]));
