@@ -1172,3 +1172,18 @@ fn case_run_json_wrong_type() {
     let text = "{\n  \"case\": {\n    \"res\": \"four\"\n  }\n}\n";
     assert_case_rejected("run.json", text, Some("line 3"));
 }
+
+/// Two snapshot files given the same time in `--times`.
+#[test]
+fn csv_two_dumps_at_one_time() {
+    let dir = tempfile::tempdir().unwrap();
+    write(dir.path(), "a.csv", &lattice_csv());
+    write(dir.path(), "b.csv", &lattice_csv());
+    let times = write(dir.path(), "times.txt", "a.csv 0.15\nb.csv 0.15\n");
+    let out = post_csv_at(dir.path(), &times);
+    assert_bad_input(
+        &out,
+        &times,
+        Some("are both at t = 0.15 s: expected one dump per time"),
+    );
+}

@@ -165,6 +165,19 @@ impl RunSource {
         if source.dumps.is_empty() {
             return Err(PostError::input(dir, "the run has no dumps"));
         }
+        if let Some(pair) = source.dumps.windows(2).find(|w| w[0].time == w[1].time) {
+            // Two states at one time: which one to compare is a guess.
+            let listed_in = opts.times.as_deref().unwrap_or(dir);
+            return Err(PostError::input(
+                listed_in,
+                format!(
+                    "{} and {} are both at t = {} s: expected one dump per time",
+                    pair[0].path.display(),
+                    pair[1].path.display(),
+                    pair[0].time
+                ),
+            ));
+        }
         Ok(source)
     }
 
