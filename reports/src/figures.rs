@@ -129,10 +129,45 @@ fn mean(values: &[f64]) -> Option<f64> {
     (!values.is_empty()).then(|| values.iter().sum::<f64>() / values.len() as f64)
 }
 
+/// How `name` splits the cases: per case (in study order) the index of its
+/// value among the values in order of first appearance. Two parameters
+/// with one partition group the cases identically.
+fn partition(study: &Study, name: &str) -> Vec<usize> {
+    let mut seen: Vec<String> = Vec::new();
+    study
+        .cases
+        .iter()
+        .map(|c| {
+            let v = c.param(name);
+            seen.iter().position(|s| *s == v).unwrap_or_else(|| {
+                seen.push(v);
+                seen.len() - 1
+            })
+        })
+        .collect()
+}
+
+/// The other varying parameters that group the cases exactly as `axis`
+/// does (a preset changes several at once), named in the Figure 9 title.
+pub fn same_grouping(study: &Study, axis: &str) -> Vec<String> {
+    if axis.is_empty() {
+        return Vec::new();
+    }
+    let own = partition(study, axis);
+    study
+        .axes
+        .iter()
+        .map(|a| a.name.clone())
+        .filter(|n| n != axis && !PAIR_PARAMS.contains(&n.as_str()))
+        .filter(|n| partition(study, n) == own)
+        .collect()
+}
+
 /// The axes Figure 9 is grouped by: resolution first (even when the study
 /// holds one resolution, as the paper's figure is grouped by it), then every
-/// other varying parameter outside the EOS x viscosity pair; with none, one
-/// group of all cases.
+/// other varying parameter outside the EOS x viscosity pair, leaving out
+/// one that groups the cases as an earlier one does (see [`same_grouping`]);
+/// with none, one group of all cases.
 pub fn fig9_axes(study: &Study) -> Vec<String> {
     let has_resolution = study
         .cases
@@ -142,13 +177,17 @@ pub fn fig9_axes(study: &Study) -> Vec<String> {
         .then(|| RESOLUTION_PARAM.to_owned())
         .into_iter()
         .collect();
-    axes.extend(
-        study
-            .axes
-            .iter()
-            .map(|a| a.name.clone())
-            .filter(|n| !PAIR_PARAMS.contains(&n.as_str()) && n != RESOLUTION_PARAM),
-    );
+    let candidates = study
+        .axes
+        .iter()
+        .map(|a| a.name.clone())
+        .filter(|n| !PAIR_PARAMS.contains(&n.as_str()) && n != RESOLUTION_PARAM);
+    for name in candidates {
+        let grouping = partition(study, &name);
+        if !axes.iter().any(|kept| partition(study, kept) == grouping) {
+            axes.push(name);
+        }
+    }
     if axes.is_empty() {
         axes.push(String::new());
     }
@@ -221,10 +260,13 @@ pub fn fig9_figure(study: &Study, numbers: &Fig9Numbers) -> BuiltFigure {
                 .collect(),
         })
         .collect();
+    let same = same_grouping(study, &numbers.axis);
     let by = if numbers.axis.is_empty() {
         "all cases".to_owned()
-    } else {
+    } else if same.is_empty() {
         format!("by {}", numbers.axis)
+    } else {
+        format!("by {} (= by {})", numbers.axis, same.join(", "))
     };
     let has_band = numbers
         .groups
