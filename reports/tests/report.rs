@@ -200,3 +200,42 @@ fn a_second_report_removes_figures_it_no_longer_draws() {
     assert!(!figures.join("case_removed_from_the_study.png").exists());
     assert!(figures.join("fig9_res.png").exists());
 }
+
+/// A parameter that splits the cases as h does (here cfl 0.2 for the
+/// dynamic-h cases, 0.3 for the static ones) gets no Figure 9 chart of its
+/// own: the charts are by res and by cfl (the first in name order), whose
+/// title names h.
+#[test]
+fn a_parameter_with_the_same_grouping_shares_its_figure9_chart() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut rows = write_synthetic_study(dir.path());
+    for row in &mut rows {
+        let cfl = if row.params["h"] == "dynamic" {
+            0.2
+        } else {
+            0.3
+        };
+        row.params.insert("cfl".to_owned(), serde_json::json!(cfl));
+    }
+    wetbed_reports::write_study_table(dir.path(), &rows).unwrap();
+    let summary = write_report(dir.path()).unwrap();
+    let listing: serde_json::Value =
+        serde_json::from_str(&fs::read_to_string(&summary.figures_json).unwrap()).unwrap();
+    let axes: Vec<&str> = listing["figure9"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|f| f["axis"].as_str().unwrap())
+        .collect();
+    assert_eq!(axes, ["res", "cfl"]);
+    let title = listing["figures"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|f| f["stem"] == "fig9_cfl")
+        .unwrap()["title"]
+        .as_str()
+        .unwrap()
+        .to_owned();
+    assert!(title.contains("by cfl (= by h)"), "{title}");
+}
