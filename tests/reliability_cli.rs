@@ -1009,16 +1009,28 @@ fn post_vtk(
     edit: impl Fn(&[u8]) -> Vec<u8>,
     columns: &str,
 ) -> (Output, PathBuf, tempfile::TempDir) {
+    post_vtk_as("1.vtp", edit, columns)
+}
+
+/// [`post_vtk`] with the second file named `second` (`1.vtk` for a legacy
+/// file: vtkio picks the format by the extension).
+fn post_vtk_as(
+    second: &str,
+    edit: impl Fn(&[u8]) -> Vec<u8>,
+    columns: &str,
+) -> (Output, PathBuf, tempfile::TempDir) {
     let dir = tempfile::tempdir().unwrap();
     let run = tiny_run(dir.path());
     let vtk = dir.path().join("vtk");
     std::fs::create_dir(&vtk).unwrap();
-    for k in 0..2 {
-        let bytes = std::fs::read(run.join(format!("dumps/0000{k}.vtp"))).unwrap();
-        let bytes = if k == 1 { edit(&bytes) } else { bytes };
-        std::fs::write(vtk.join(format!("{k}.vtp")), bytes).unwrap();
-    }
-    let times = write(dir.path(), "times.txt", "0.vtp 0\n1.vtp 0.05\n");
+    std::fs::copy(run.join("dumps/00000.vtp"), vtk.join("0.vtp")).unwrap();
+    let bytes = std::fs::read(run.join("dumps/00001.vtp")).unwrap();
+    std::fs::write(vtk.join(second), edit(&bytes)).unwrap();
+    let times = write(
+        dir.path(),
+        "times.txt",
+        &format!("0.vtp 0\n{second} 0.05\n"),
+    );
     let out = output(
         wetbed(&[
             "post",
@@ -1033,7 +1045,7 @@ fn post_vtk(
         .arg(&times)
         .arg(&vtk),
     );
-    (out, vtk.join("1.vtp"), dir)
+    (out, vtk.join(second), dir)
 }
 
 const VTK_COLUMNS: &str = "x=points[0],y=points[1],kind=kind,fluid=0";
@@ -1076,8 +1088,8 @@ fn vtk_missing_array() {
 #[test]
 fn vtk_non_numeric_value() {
     let legacy = "# vtk DataFile Version 3.0\nwetbed\nASCII\nDATASET POLYDATA\nPOINTS 2 double\n0.4 0.01 0\n0.41 abc 0\n";
-    let (out, file, _dir) = post_vtk(|_| legacy.as_bytes().to_vec(), VTK_COLUMNS);
-    assert_bad_input(&out, &file, None);
+    let (out, file, _dir) = post_vtk_as("1.vtk", |_| legacy.as_bytes().to_vec(), VTK_COLUMNS);
+    assert_bad_input(&out, &file, Some("not a readable VTK file"));
 }
 
 // ---------------------------------------------------------------------------
@@ -1186,4 +1198,40 @@ fn csv_two_dumps_at_one_time() {
         &times,
         Some("are both at t = 0.15 s: expected one dump per time"),
     );
+}
+
+#[test]
+fn parquet_duplicated_particle_id() {
+    use polars::prelude::*;
+    let bytes = edited_dump(|mut f| {
+        let mut ids: Vec<u32> = f
+            .column("id")
+            .unwrap()
+            .u32()
+            .unwrap()
+            .to_vec()
+            .into_iter()
+            .flatten()
+            .collect();
+        ids[1] = ids[0];
+        f.replace("id", Column::new("id".into(), ids)).unwrap();
+        f
+    });
+    assert_dump_rejected(
+        &bytes,
+        Some("fluid row 2: particle id 0 repeats the id of fluid row 1"),
+    );
+}
+
+/// A legacy ASCII file whose second point's id is 1.5.
+#[test]
+fn vtk_fractional_particle_id() {
+    let legacy = "# vtk DataFile Version 3.0\nwetbed\nASCII\nDATASET POLYDATA\nPOINTS 2 double\n\
+                  0.4 0.01 0\n0.41 0.01 0\nPOINT_DATA 2\nSCALARS id double 1\nLOOKUP_TABLE default\n0 1.5\n";
+    let (out, file, _dir) = post_vtk_as(
+        "1.vtk",
+        |_| legacy.as_bytes().to_vec(),
+        "x=points[0],y=points[1],id=id",
+    );
+    assert_bad_input(&out, &file, Some("fluid point 2: expected a particle id"));
 }

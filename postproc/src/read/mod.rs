@@ -296,9 +296,30 @@ impl RunSource {
             }
         }
         snap.validate(&dump.path)?;
+        check_unique_ids(&snap, &dump.path)?;
         check_length_unit(&snap, &dump.path)?;
         Ok(snap)
     }
+}
+
+/// Refuses a dump in which two fluid particles share an id (interpolation
+/// in time pairs particles by id), naming both rows (1-based, fluid rows
+/// in file order; the CSV reader names file lines itself).
+fn check_unique_ids(snap: &Snapshot, path: &Path) -> Result<(), PostError> {
+    let mut row_of = std::collections::HashMap::with_capacity(snap.id.len());
+    for (row, &id) in snap.id.iter().enumerate() {
+        if let Some(first) = row_of.insert(id, row) {
+            return Err(PostError::input(
+                path,
+                format!(
+                    "fluid row {}: particle id {id} repeats the id of fluid row {}: expected one row per particle",
+                    row + 1,
+                    first + 1
+                ),
+            ));
+        }
+    }
+    Ok(())
 }
 
 /// The largest extent of fluid a dump of this dam break can have, m: the

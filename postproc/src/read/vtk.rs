@@ -59,9 +59,21 @@ pub fn read_vtk_dump(path: &Path, map: &ColumnMap) -> Result<Snapshot, PostError
             .map(|(v, _)| v)
             .collect::<Vec<f64>>()
     };
+    let ids = filter(ids);
+    if let Some(i) = ids
+        .iter()
+        .position(|&v| !(v >= 0.0 && v <= f64::from(u32::MAX) && v.fract() == 0.0))
+    {
+        return Err(bad(format!(
+            "fluid point {}: expected a particle id (a whole number from 0 to {}), found {}",
+            i + 1,
+            u32::MAX,
+            ids[i]
+        )));
+    }
     let snap = Snapshot {
         time: f64::NAN,
-        id: filter(ids).into_iter().map(|v| v as u32).collect(),
+        id: ids.into_iter().map(|v| v as u32).collect(),
         x: filter(get(&map.x)?),
         y: filter(get(&y_name)?),
         vx: filter(optional(&map.vx)?),
