@@ -165,9 +165,13 @@ fn drive(
             if let Some(p) = probe.as_mut() {
                 p.sample_if_due(s);
             }
-            if checkpoints.after_step(s, index, wall())? {
-                // A resumed run continues the probe record from here.
+            if checkpoints.due(s) {
+                // The probe record first: a resumed run takes back its
+                // samples up to the checkpoint's time, so the record must
+                // never be older than the checkpoint (a kill between the
+                // two writes would lose samples).
                 write_probe(probe.as_ref(), out_dir)?;
+                checkpoints.write(s, index, wall())?;
             }
             Ok(())
         });
@@ -322,22 +326,23 @@ impl<'a> Checkpoints<'a> {
         }
     }
 
-    /// Writes a checkpoint when one is due after a step (and says whether
-    /// it did); `pending_dump` is the number of the dump the run is stepping
-    /// towards.
-    fn after_step(
+    /// True when a checkpoint is due after the step that reached `sim`'s time.
+    fn due(&self, sim: &Simulation) -> bool {
+        sim.time() >= self.next
+    }
+
+    /// Writes the checkpoint of `sim` and plans the next one;
+    /// `pending_dump` is the number of the dump the run is stepping towards.
+    fn write(
         &mut self,
         sim: &Simulation,
         pending_dump: usize,
         wall_time_s: f64,
-    ) -> Result<bool, SolverError> {
-        if sim.time() < self.next {
-            return Ok(false);
-        }
+    ) -> Result<(), SolverError> {
         sim.checkpoint(self.case, pending_dump, wall_time_s)
             .write(&self.path)?;
         self.plan_after(sim.time());
-        Ok(true)
+        Ok(())
     }
 
     /// Removes the checkpoint of a finished run (nothing is left to resume).
