@@ -13,7 +13,13 @@ pub fn write_atomic(
     fill: impl FnOnce(&mut std::fs::File) -> Result<(), PostError>,
 ) -> Result<(), PostError> {
     let dir = path.parent().filter(|d| !d.as_os_str().is_empty());
-    let mut tmp = tempfile::NamedTempFile::new_in(dir.unwrap_or(Path::new(".")))
+    let mut builder = tempfile::Builder::new();
+    // 0o666 less the umask, as File::create gives (tempfile's own 0o600
+    // would hide the results from the rest of a group).
+    #[cfg(unix)]
+    builder.permissions(std::os::unix::fs::PermissionsExt::from_mode(0o666));
+    let mut tmp = builder
+        .tempfile_in(dir.unwrap_or(Path::new(".")))
         .map_err(|e| PostError::io(path, e))?;
     fill(tmp.as_file_mut())?;
     tmp.as_file()
@@ -110,4 +116,23 @@ pub fn write_grid(path: &Path, grid: &GridFields) -> Result<(), PostError> {
             .map(|_| ())
             .map_err(fail)
     })
+}
+
+#[cfg(all(test, unix))]
+mod tests {
+    use super::*;
+    use std::os::unix::fs::PermissionsExt;
+
+    /// An atomically written file gets the mode a plain File::create gives
+    /// (0o666 less the umask), not the temporary file's private 0o600.
+    #[test]
+    fn atomic_writes_get_the_ordinary_mode() {
+        let dir = tempfile::tempdir().unwrap();
+        let plain = dir.path().join("plain.txt");
+        std::fs::File::create(&plain).unwrap();
+        let atomic = dir.path().join("atomic.txt");
+        write_text(&atomic, "x").unwrap();
+        let mode = |p: &Path| std::fs::metadata(p).unwrap().permissions().mode() & 0o777;
+        assert_eq!(mode(&atomic), mode(&plain));
+    }
 }

@@ -17,7 +17,12 @@ pub(crate) fn temporary_beside(
         .parent()
         .filter(|d| !d.as_os_str().is_empty())
         .unwrap_or(Path::new("."));
-    tempfile::Builder::new()
+    let mut builder = tempfile::Builder::new();
+    // 0o666 less the umask, as File::create gives (tempfile's own 0o600
+    // would hide the report from the rest of a group).
+    #[cfg(unix)]
+    builder.permissions(std::os::unix::fs::PermissionsExt::from_mode(0o666));
+    builder
         .prefix(".wetbed-")
         .suffix(suffix)
         .tempfile_in(dir)
