@@ -1235,3 +1235,40 @@ fn vtk_fractional_particle_id() {
     );
     assert_bad_input(&out, &file, Some("fluid point 2: expected a particle id"));
 }
+
+/// A post that fails half way (the run ends before the later reference
+/// times) writes nothing: its outputs are staged and published only when
+/// every time succeeded, so an earlier post's results are left as they were.
+#[test]
+fn a_post_that_fails_half_way_leaves_post_untouched() {
+    let dir = tempfile::tempdir().unwrap();
+    let run = dir.path().join("short");
+    let out = output(
+        wetbed(&[
+            "run", "--quiet", "--depth", "0.038", "--res", "3", "--c0", "12.1", "--t-end", "0.3",
+            "--out",
+        ])
+        .arg(&run),
+    );
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let post = run.join("post");
+    std::fs::create_dir_all(&post).unwrap();
+    let earlier = write(&post, "metrics.json", "{\"earlier\": true}");
+    let out = output(wetbed(&["post", "--reference", "spheric-d38", "--shift", "0.043"]).arg(&run));
+    assert_eq!(
+        out.status.code(),
+        Some(2),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(String::from_utf8_lossy(&out.stderr).contains("no dumps around"));
+    assert_eq!(files_under(&post), vec![earlier.clone()], "post/ changed");
+    assert_eq!(
+        std::fs::read_to_string(&earlier).unwrap(),
+        "{\"earlier\": true}"
+    );
+}

@@ -30,6 +30,53 @@ pub fn write_atomic(
     Ok(())
 }
 
+/// A hidden staging directory inside an output directory: a pass writes
+/// all its files there, then [`Staging::publish`] moves them into place
+/// (each move an atomic rename on one file system; `metrics.json`, the
+/// completion mark, last). Dropped unpublished (an error), it is removed
+/// with its files and the output directory is untouched.
+pub struct Staging {
+    dir: tempfile::TempDir,
+    out_dir: std::path::PathBuf,
+}
+
+impl Staging {
+    /// Creates `out_dir` if needed and a fresh staging directory in it.
+    pub fn new(out_dir: &Path) -> Result<Staging, PostError> {
+        std::fs::create_dir_all(out_dir).map_err(|e| PostError::io(out_dir, e))?;
+        let dir = tempfile::Builder::new()
+            .prefix(".staging-")
+            .tempdir_in(out_dir)
+            .map_err(|e| PostError::io(out_dir, e))?;
+        Ok(Staging {
+            dir,
+            out_dir: out_dir.to_path_buf(),
+        })
+    }
+
+    /// Where to write.
+    pub fn path(&self) -> &Path {
+        self.dir.path()
+    }
+
+    /// Moves every staged file into the output directory, `metrics.json` last.
+    pub fn publish(self) -> Result<(), PostError> {
+        let read = |e| PostError::io(self.dir.path(), e);
+        let mut names = std::fs::read_dir(self.dir.path())
+            .map_err(read)?
+            .map(|entry| entry.map(|e| e.file_name()))
+            .collect::<Result<Vec<_>, _>>()
+            .map_err(read)?;
+        names.sort_by_key(|name| (name == "metrics.json", name.clone()));
+        for name in names {
+            let target = self.out_dir.join(&name);
+            std::fs::rename(self.dir.path().join(&name), &target)
+                .map_err(|e| PostError::io(&target, e))?;
+        }
+        Ok(())
+    }
+}
+
 fn write_text(path: &Path, text: &str) -> Result<(), PostError> {
     write_atomic(path, |f| {
         f.write_all(text.as_bytes())
@@ -134,5 +181,31 @@ mod tests {
         write_text(&atomic, "x").unwrap();
         let mode = |p: &Path| std::fs::metadata(p).unwrap().permissions().mode() & 0o777;
         assert_eq!(mode(&atomic), mode(&plain));
+    }
+
+    /// Staged files reach the output directory only when published; an
+    /// unpublished staging directory disappears and leaves it as it was.
+    #[test]
+    fn staged_files_appear_only_when_published() {
+        let dir = tempfile::tempdir().unwrap();
+        let out = dir.path().join("post");
+        let staging = Staging::new(&out).unwrap();
+        write_text(&staging.path().join("eta_00.csv"), "a").unwrap();
+        drop(staging);
+        assert_eq!(std::fs::read_dir(&out).unwrap().count(), 0);
+        let staging = Staging::new(&out).unwrap();
+        write_text(&staging.path().join("eta_00.csv"), "b").unwrap();
+        write_text(&staging.path().join("metrics.json"), "{}").unwrap();
+        staging.publish().unwrap();
+        let mut names: Vec<_> = std::fs::read_dir(&out)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().into_string().unwrap())
+            .collect();
+        names.sort();
+        assert_eq!(names, ["eta_00.csv", "metrics.json"]);
+        assert_eq!(
+            std::fs::read_to_string(out.join("eta_00.csv")).unwrap(),
+            "b"
+        );
     }
 }

@@ -279,14 +279,18 @@ pub fn post_run(
     };
 
     let out_dir = opts.out.clone().unwrap_or_else(|| run_dir.join("post"));
-    std::fs::create_dir_all(&out_dir).map_err(|e| PostError::io(&out_dir, e))?;
+    // Everything is written into a staging directory first and published
+    // only when every time succeeded: a post that fails half way (a dump
+    // missing for one time, a corrupt file) leaves `out_dir` as it was.
+    let staging = output::Staging::new(&out_dir)?;
+    let stage_dir = staging.path();
     let per_time = reference
         .profiles
         .par_iter()
         .enumerate()
         .map(|(k, profile)| {
             let result = post_one_time(
-                &source, &reference, profile, shift, params, &spec, opts, k, &out_dir,
+                &source, &reference, profile, shift, params, &spec, opts, k, stage_dir,
             );
             tick();
             result
@@ -315,9 +319,10 @@ pub fn post_run(
         mean_error_high: band.map(|b| b.1),
     };
     if let Some(scan) = &metrics.shift_scan {
-        output::write_shift_scan(&out_dir.join("shift_scan.csv"), scan)?;
+        output::write_shift_scan(&stage_dir.join("shift_scan.csv"), scan)?;
     }
-    output::write_json(&out_dir.join("metrics.json"), &metrics)?;
+    output::write_json(&stage_dir.join("metrics.json"), &metrics)?;
+    staging.publish()?;
     Ok(metrics)
 }
 
