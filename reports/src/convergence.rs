@@ -7,7 +7,7 @@
 
 use serde::Serialize;
 
-use crate::study::{Case, RESOLUTION_PARAM, Study};
+use crate::study::{Case, RESOLUTION_PARAM, Study, short_value};
 
 /// Parameters that set the resolution (a configuration is everything else).
 const RESOLUTION_KEYS: [&str; 2] = [RESOLUTION_PARAM, "dp"];
@@ -146,19 +146,60 @@ pub fn case_d0(case: &Case) -> Option<f64> {
         .or_else(|| Some(depth / p.get(RESOLUTION_PARAM)?.as_f64()?))
 }
 
-/// The configuration label of a case: its values of the varying
-/// parameters other than the resolution.
-pub(crate) fn configuration(study: &Study, case: &Case) -> String {
-    let parts: Vec<String> = study
-        .axes
-        .iter()
-        .filter(|a| !RESOLUTION_KEYS.contains(&a.name.as_str()))
-        .map(|a| format!("{} = {}", a.name, case.param(&a.name)))
-        .collect();
-    if parts.is_empty() {
-        "all cases".to_owned()
-    } else {
-        parts.join(", ")
+/// How the cases are told apart apart from their resolution: the varying
+/// parameters other than `res`/`dp`, one per way of grouping the cases (a
+/// preset changes eos, cfl, integrator and more at once; of such a set the
+/// label keeps a parameter that some cases lack, the preset itself, else
+/// the first by name).
+pub struct Configurations {
+    params: Vec<String>,
+}
+
+impl Configurations {
+    /// The label parameters of `study`.
+    pub fn new(study: &Study) -> Self {
+        let candidates: Vec<&str> = study
+            .axes
+            .iter()
+            .map(|a| a.name.as_str())
+            .filter(|n| !RESOLUTION_KEYS.contains(n))
+            .collect();
+        let absent_somewhere = |n: &str| study.cases.iter().any(|c| !c.row.params.contains_key(n));
+        let mut params: Vec<String> = Vec::new();
+        for name in &candidates {
+            let grouping = study.partition(name);
+            let alike: Vec<&str> = candidates
+                .iter()
+                .copied()
+                .filter(|m| study.partition(m) == grouping)
+                .collect();
+            let chosen = alike
+                .iter()
+                .copied()
+                .find(|m| absent_somewhere(m))
+                .unwrap_or(alike[0]);
+            if !params.iter().any(|p| p == chosen) {
+                params.push(chosen.to_owned());
+            }
+        }
+        params.sort();
+        Configurations { params }
+    }
+
+    /// The label of a case: `c0 = 12.1, q1 = 0.01, walls = dbc` (a
+    /// parameter the case lacks is left out); `all cases` when only the
+    /// resolution varies.
+    pub fn label(&self, case: &Case) -> String {
+        let parts: Vec<String> = self
+            .params
+            .iter()
+            .filter_map(|p| Some(format!("{p} = {}", short_value(case.row.params.get(p)?))))
+            .collect();
+        if parts.is_empty() {
+            "all cases".to_owned()
+        } else {
+            parts.join(", ")
+        }
     }
 }
 
@@ -179,6 +220,7 @@ fn common_front_time(study: &Study) -> Option<usize> {
 /// orders; configurations with one resolution are left out.
 pub fn convergence_numbers(study: &Study) -> ConvergenceNumbers {
     let front_time = common_front_time(study);
+    let configurations = Configurations::new(study);
     let mut labels: Vec<String> = Vec::new();
     let finished: Vec<&Case> = study
         .cases
@@ -186,7 +228,7 @@ pub fn convergence_numbers(study: &Study) -> ConvergenceNumbers {
         .filter(|c| c.mean_error().is_some())
         .collect();
     for case in &finished {
-        let label = configuration(study, case);
+        let label = configurations.label(case);
         if !labels.contains(&label) {
             labels.push(label);
         }
@@ -197,7 +239,7 @@ pub fn convergence_numbers(study: &Study) -> ConvergenceNumbers {
         .filter_map(|label| {
             let mut members: Vec<(&Case, f64)> = finished
                 .iter()
-                .filter(|c| configuration(study, c) == label)
+                .filter(|c| configurations.label(c) == label)
                 .filter_map(|c| case_d0(c).map(|d0| (*c, d0)))
                 .collect();
             members.sort_by(|a, b| b.1.total_cmp(&a.1));

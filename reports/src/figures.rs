@@ -129,37 +129,19 @@ fn mean(values: &[f64]) -> Option<f64> {
     (!values.is_empty()).then(|| values.iter().sum::<f64>() / values.len() as f64)
 }
 
-/// How `name` splits the cases: per case (in study order) the index of its
-/// value among the values in order of first appearance. Two parameters
-/// with one partition group the cases identically.
-fn partition(study: &Study, name: &str) -> Vec<usize> {
-    let mut seen: Vec<String> = Vec::new();
-    study
-        .cases
-        .iter()
-        .map(|c| {
-            let v = c.param(name);
-            seen.iter().position(|s| *s == v).unwrap_or_else(|| {
-                seen.push(v);
-                seen.len() - 1
-            })
-        })
-        .collect()
-}
-
 /// The other varying parameters that group the cases exactly as `axis`
 /// does (a preset changes several at once), named in the Figure 9 title.
 pub fn same_grouping(study: &Study, axis: &str) -> Vec<String> {
     if axis.is_empty() {
         return Vec::new();
     }
-    let own = partition(study, axis);
+    let own = study.partition(axis);
     study
         .axes
         .iter()
         .map(|a| a.name.clone())
         .filter(|n| n != axis && !PAIR_PARAMS.contains(&n.as_str()))
-        .filter(|n| partition(study, n) == own)
+        .filter(|n| study.partition(n) == own)
         .collect()
 }
 
@@ -183,8 +165,8 @@ pub fn fig9_axes(study: &Study) -> Vec<String> {
         .map(|a| a.name.clone())
         .filter(|n| !PAIR_PARAMS.contains(&n.as_str()) && n != RESOLUTION_PARAM);
     for name in candidates {
-        let grouping = partition(study, &name);
-        if !axes.iter().any(|kept| partition(study, kept) == grouping) {
+        let grouping = study.partition(&name);
+        if !axes.iter().any(|kept| study.partition(kept) == grouping) {
             axes.push(name);
         }
     }

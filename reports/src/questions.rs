@@ -11,7 +11,7 @@
 
 use serde::Serialize;
 
-use crate::convergence::configuration;
+use crate::convergence::Configurations;
 use crate::noise::{case_noise, noise_groups, varying_noise_params};
 use crate::study::{Case, Study, short_value, value_text};
 
@@ -214,13 +214,14 @@ fn modern_answer(study: &Study) -> Vec<String> {
             "Modern preset: not enough cases (no finished case with preset = modern).".to_owned(),
         ];
     };
+    let labels = Configurations::new(study);
     let mut configurations: Vec<String> = Vec::new();
     for case in study
         .cases
         .iter()
         .filter(|c| !is_modern(c) && c.mean_error().is_some())
     {
-        let label = configuration(study, case);
+        let label = labels.label(case);
         if !configurations.contains(&label) {
             configurations.push(label);
         }
@@ -239,7 +240,7 @@ fn modern_answer(study: &Study) -> Vec<String> {
                 study
                     .cases
                     .iter()
-                    .filter(|c| !is_modern(c) && configuration(study, c) == *label),
+                    .filter(|c| !is_modern(c) && labels.label(c) == *label),
             )
         })
         .collect();

@@ -124,6 +124,7 @@ pub fn short_value(value: &Value) -> String {
                 false => text,
             }
         }
+        Some(0.0) => "0".to_owned(),
         _ => value_text(value),
     }
 }
@@ -258,6 +259,23 @@ impl Study {
         vec![first.map(value_text).unwrap_or_default()]
     }
 
+    /// How parameter `name` splits the cases: per case (in study order)
+    /// the index of its value among the values in order of first
+    /// appearance. Two parameters with one partition group the cases alike.
+    pub fn partition(&self, name: &str) -> Vec<usize> {
+        let mut seen: Vec<String> = Vec::new();
+        self.cases
+            .iter()
+            .map(|c| {
+                let v = c.param(name);
+                seen.iter().position(|s| *s == v).unwrap_or_else(|| {
+                    seen.push(v);
+                    seen.len() - 1
+                })
+            })
+            .collect()
+    }
+
     /// The case with the lowest mean error.
     pub fn best(&self) -> Option<&Case> {
         self.cases.first().filter(|c| c.mean_error().is_some())
@@ -294,6 +312,7 @@ mod tests {
         assert_eq!(short_value(&json!(12.1)), "12.1");
         assert_eq!(short_value(&json!(0.03)), "0.03");
         assert_eq!(short_value(&json!(0)), "0");
+        assert_eq!(short_value(&json!(0.0)), "0");
         assert_eq!(short_value(&json!("dbc")), "dbc");
     }
 
