@@ -75,8 +75,9 @@ pub struct Page<'a> {
 impl<'a> Page<'a> {
     /// Starts the page of `study`.
     pub fn new(study: &'a Study) -> Self {
-        let name = study
-            .dir
+        // The directory's own name, also for `.` or `..` (canonical path).
+        let dir = std::fs::canonicalize(&study.dir).unwrap_or_else(|_| study.dir.clone());
+        let name = dir
             .file_name()
             .map(|n| n.to_string_lossy().into_owned())
             .unwrap_or_default();

@@ -49,6 +49,10 @@ pub struct BarPanel {
 /// Fraction of a group's width that its bars fill.
 const GROUP_FILL: f64 = 0.84;
 
+/// A bar with a whisker holds its printed value inside when it is at least
+/// this fraction of the y axis tall (room for one line of the value font).
+const TALL_ENOUGH_FOR_LABEL: f64 = 0.08;
+
 impl BarPanel {
     /// x extent of the bar of `series` in group `group`.
     fn slot(&self, group: usize, series: usize) -> (f64, f64) {
@@ -167,6 +171,7 @@ impl BarPanel {
             color.filled(),
         )))?;
         let mid = 0.5 * (x0 + x1);
+        let mut label = style::value_font().pos(Pos::new(HPos::Center, VPos::Bottom));
         let mut label_at = value;
         if let (Some(low), Some(high)) = (bar.low, bar.high) {
             let cap = 0.25 * (x1 - x0);
@@ -176,12 +181,22 @@ impl BarPanel {
                 PathElement::new(vec![(mid - cap, low), (mid + cap, low)], ink),
                 PathElement::new(vec![(mid - cap, high), (mid + cap, high)], ink),
             ])?;
-            label_at = label_at.max(high);
+            // The value goes inside the bar, under its top, so that it is
+            // not read as the whisker's end; a bar too short to hold it
+            // keeps it above the whisker.
+            if value > TALL_ENOUGH_FOR_LABEL * self.y_max() {
+                label = style::value_font()
+                    .color(&WHITE)
+                    .pos(Pos::new(HPos::Center, VPos::Top));
+                label_at = value - 0.02 * self.y_max();
+            } else {
+                label_at = label_at.max(high);
+            }
         }
         chart.draw_series(std::iter::once(Text::new(
             format!("{value:.*}", self.decimals),
             (mid, label_at),
-            style::value_font().pos(Pos::new(HPos::Center, VPos::Bottom)),
+            label,
         )))?;
         Ok(())
     }
