@@ -513,23 +513,59 @@ fn open_questions() -> Matrix {
         viscosity.with_empty_value(),
         Axis::scalar("res", "res", json_list(&[4, 6, 10])),
         Axis::scalar("c0", "c", json_list(&[1484.0, c0])).with_empty_value(),
+        Axis::scalar(
+            "density_diffusion",
+            "",
+            vec!["molteni".into(), "fourtakas".into()],
+        )
+        .with_empty_value(),
+        Axis::scalar("shepard", "shepard", json_list(&[30])).with_empty_value(),
     ];
     // Indices into the axes above: the paper's model on every value but the
-    // empty ones; the preset with the empty value of walls, q and c0.
+    // empty ones; the preset with the empty value of walls, q and c0; and,
+    // for the pressure-noise question, the DBC q = (0.1, 0) res-6 case at
+    // both c0 with one density filter added at a time (delta-SPH 0.1 of
+    // either kind, or Shepard every 30 steps), each beside its unfiltered
+    // case of the first part.
     let paper_model = Part(vec![
         vec![0],
         vec![0, 1],
         vec![0, 1, 2, 3],
         vec![0, 1, 2],
         vec![0, 1],
+        vec![2],
+        vec![1],
     ]);
-    let modern = Part(vec![vec![1], vec![2], vec![4], vec![0, 1, 2], vec![2]]);
+    let modern = Part(vec![
+        vec![1],
+        vec![2],
+        vec![4],
+        vec![0, 1, 2],
+        vec![2],
+        vec![2],
+        vec![1],
+    ]);
+    let filter = |diffusion: Vec<usize>, shepard: Vec<usize>| {
+        Part(vec![
+            vec![0],
+            vec![1],
+            vec![0],
+            vec![1],
+            vec![0, 1],
+            diffusion,
+            shepard,
+        ])
+    };
+    let delta_sph = filter(vec![0, 1], vec![1]);
+    let shepard = filter(vec![2], vec![0]);
     Matrix {
         name: "open-questions".to_string(),
         description: format!(
             "issue 6: walls (penalty, dbc) x q (0.1-0, 1-1, 0.03-0, 0.01-0) x res (4, 6, 10) \
              x c0 (1484, {c0} m/s), Morris EOS, first order; plus the modern preset at res \
-             4, 6, 10; depth 0.038 m, end 0.55 s, reference spheric-d38"
+             4, 6, 10; plus density filters (delta-SPH Molteni or Fourtakas 0.1, Shepard every \
+             30 steps) on dbc q 0.1-0 res 6 at both c0; depth 0.038 m, end 0.55 s, reference \
+             spheric-d38"
         ),
         fixed: Params::from_iter([
             ("depth".to_string(), Value::from(0.038)),
@@ -538,7 +574,7 @@ fn open_questions() -> Matrix {
         axes,
         reference: Some("spheric-d38".to_string()),
         shift: Some(0.043),
-        parts: vec![paper_model, modern],
+        parts: vec![paper_model, modern, delta_sph, shepard],
     }
 }
 
@@ -844,15 +880,27 @@ mod tests {
     }
 
     #[test]
-    fn open_questions_is_48_paper_model_cases_plus_3_modern_ones() {
+    fn open_questions_is_48_paper_model_cases_plus_3_modern_ones_and_6_filtered() {
         let m = built_in("open-questions").unwrap();
         let cases = m.cases(any_case).unwrap();
-        // 2 walls x 4 viscosity pairs x 3 resolutions x 2 c0 = 48, + 3 presets.
-        assert_eq!((cases.len(), m.len()), (51, 51));
+        // 2 walls x 4 viscosity pairs x 3 resolutions x 2 c0 = 48, + 3
+        // presets, + (2 delta-SPH + 1 Shepard) x 2 c0 filtered cases.
+        assert_eq!((cases.len(), m.len()), (57, 57));
         let ids: Vec<&str> = cases.iter().map(|c| c.id.as_str()).collect();
         assert_eq!(ids[0], "penalty_q0.1-0_res4_c1484");
         assert!(ids.contains(&"dbc_q0.01-0_res10_c12.1"));
-        assert_eq!(ids[48..], ["modern_res4", "modern_res6", "modern_res10"]);
+        assert_eq!(ids[48..51], ["modern_res4", "modern_res6", "modern_res10"]);
+        assert_eq!(
+            ids[51..],
+            [
+                "dbc_q0.1-0_res6_c1484_molteni",
+                "dbc_q0.1-0_res6_c1484_fourtakas",
+                "dbc_q0.1-0_res6_c12.1_molteni",
+                "dbc_q0.1-0_res6_c12.1_fourtakas",
+                "dbc_q0.1-0_res6_c1484_shepard30",
+                "dbc_q0.1-0_res6_c12.1_shepard30",
+            ]
+        );
         let paper = &cases[0].params;
         assert_eq!(
             (
@@ -874,7 +922,8 @@ mod tests {
         assert_eq!(modern, ["depth", "preset", "res", "t_end"]);
         assert_eq!(
             m.axes_summary(),
-            "walls (2) x q (4) x res (3) x c0 (2) + modern: res (3)"
+            "walls (2) x q (4) x res (3) x c0 (2) + modern: res (3) + dbc_q0.1-0_res6: c0 (2) \
+             x density_diffusion (2) + dbc_q0.1-0_res6_shepard30: c0 (2)"
         );
     }
 
