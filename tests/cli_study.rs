@@ -65,14 +65,15 @@ fn the_paper_matrix_has_144_unique_ids_and_res_4_has_36() {
 /// table on stderr has one line per case with its particles and steps
 /// (res 10 at d = 0.038 m: 8,160 particles; physical c0: 597,613 steps).
 #[test]
-fn open_questions_lists_51_cases_with_their_costs() {
+fn open_questions_lists_57_cases_with_their_costs() {
     let output = wetbed(&["study", "--matrix", "open-questions", "--dry-run"]);
     let ids = stdout_lines(&output);
-    assert_eq!(ids.len(), 51);
+    assert_eq!(ids.len(), 57);
     for id in [
         "penalty_q0.1-0_res4_c1484",
         "dbc_q0.01-0_res10_c12.1",
         "modern_res6",
+        "dbc_q0.1-0_res6_c1484_shepard30",
     ] {
         assert!(ids.contains(&id.to_string()), "{id}");
     }
@@ -83,7 +84,7 @@ fn open_questions_lists_51_cases_with_their_costs() {
         .unwrap_or_else(|| panic!("{costs}"));
     let fields: Vec<&str> = line.split_whitespace().collect();
     assert_eq!(fields[1..3], ["8160", "597613"], "{line}");
-    assert!(costs.contains("51 cases, estimated CPU time"), "{costs}");
+    assert!(costs.contains("57 cases, estimated CPU time"), "{costs}");
     let modern = wetbed(&[
         "study",
         "--matrix",
