@@ -701,34 +701,7 @@ fn matrix_rejected_before_the_study_directory_is_touched() {
 
 /// A finished run of 0.05 s with checkpoints on (deleted at its end).
 fn run_with_checkpoint(dir: &Path) -> PathBuf {
-    let run = dir.join("run");
-    let out = output(
-        wetbed(&[
-            "run",
-            "--quiet",
-            "--depth",
-            "0.038",
-            "--res",
-            "2",
-            "--eos",
-            "morris",
-            "--c0",
-            "12.1",
-            "--t-end",
-            "0.05",
-            "--dump-every",
-            "0",
-            "--checkpoint-every",
-            "0.01",
-        ])
-        .arg("--out")
-        .arg(&run),
-    );
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    let run = small_run(dir, &["--checkpoint-every", "0.01"]);
     assert!(
         !run.join("checkpoint").exists(),
         "a finished run deletes its checkpoint"
@@ -825,6 +798,12 @@ fn resume_of_an_empty_directory_is_bad_input_and_of_a_finished_run_does_nothing(
 /// A 0.05 s run at res 2 (310 particles) with dumps at 0 and 0.05 s, also
 /// as VTK; returns the run directory.
 fn tiny_run(dir: &Path) -> PathBuf {
+    small_run(dir, &["--vtk"])
+}
+
+/// `dir/run`: d = 38 mm at res 2 (310 particles), Morris, reduced c0, 0.05 s,
+/// dumps at 0 and 0.05 s, with `extra` flags; it must succeed.
+fn small_run(dir: &Path, extra: &[&str]) -> PathBuf {
     let run = dir.join("run");
     let out = output(
         wetbed(&[
@@ -842,8 +821,8 @@ fn tiny_run(dir: &Path) -> PathBuf {
             "0.05",
             "--dump-every",
             "0",
-            "--vtk",
         ])
+        .args(extra)
         .arg("--out")
         .arg(&run),
     );
