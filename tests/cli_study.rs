@@ -7,6 +7,9 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
 use std::time::{Duration, Instant, SystemTime};
 
+mod common;
+use common::table_without_wall_time;
+
 fn wetbed(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_wetbed"))
         .args(args)
@@ -232,16 +235,6 @@ fn finished_cases(out: &Path) -> Vec<(String, SystemTime, SystemTime)> {
     }
     done.sort();
     done
-}
-
-/// The study table without its wall-time column (the one number that
-/// differs between two runs of the same cases).
-fn table_without_wall_time(out: &Path) -> Vec<wetbed_reports::StudyRow> {
-    let mut rows = wetbed_reports::read_study_table(out).expect("the study table reads back");
-    for row in &mut rows {
-        row.wall_time_s = 0.0;
-    }
-    rows
 }
 
 #[test]

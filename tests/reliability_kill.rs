@@ -17,6 +17,9 @@ use std::time::{Duration, Instant};
 
 use polars::prelude::*;
 
+mod common;
+use common::{files_under, table_without_wall_time};
+
 /// Kills per scenario.
 const KILLS: usize = 20;
 
@@ -75,21 +78,6 @@ fn kill_after(cmd: &mut Command, after: Duration) -> bool {
     child.kill().unwrap(); // SIGKILL on Unix
     child.wait().unwrap();
     true
-}
-
-/// Every file under `dir`, recursively.
-fn files_under(dir: &Path) -> Vec<PathBuf> {
-    let mut files = Vec::new();
-    for entry in std::fs::read_dir(dir).into_iter().flatten().flatten() {
-        let path = entry.path();
-        if path.is_dir() {
-            files.extend(files_under(&path));
-        } else {
-            files.push(path);
-        }
-    }
-    files.sort();
-    files
 }
 
 /// A temporary file of an atomic write (tempfile's `.tmpXXXXXX`), or the
@@ -295,15 +283,6 @@ fn study(matrix: &Path, out: &Path) -> Command {
         .arg("--out")
         .arg(out);
     cmd
-}
-
-/// The study table without its wall-time column.
-fn table_without_wall_time(out: &Path) -> Vec<wetbed_reports::StudyRow> {
-    let mut rows = wetbed_reports::read_study_table(out).expect("the study table reads back");
-    for row in &mut rows {
-        row.wall_time_s = 0.0;
-    }
-    rows
 }
 
 /// study.csv without its `wall_time_s` column.
