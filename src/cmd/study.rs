@@ -27,7 +27,8 @@ pub struct StudyArgs {
     #[arg(long, default_value = "quick")]
     pub matrix: String,
     /// Keep only the cases with these axis values, e.g. `eos=morris,res=4`
-    /// (repeat a key for alternatives: `res=4,res=5`).
+    /// (repeat a key for alternatives: `res=4,res=5`; `default` selects the
+    /// cases an axis does not apply to, e.g. `density_diffusion=default`).
     #[arg(long)]
     pub filter: Option<String>,
     /// Run only the K-th of N disjoint parts (1-based), e.g. `2/8`.

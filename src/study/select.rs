@@ -3,7 +3,9 @@
 //! A filter term names an axis (`eos=morris`, `q=0.1-0`, `h=hdyn`) or a
 //! parameter set by an axis's tables (`q1=0.1`). Terms with the same key are
 //! alternatives (`res=4,res=5`), terms with different keys must all hold.
-//! Numbers compare by value (`res=4` matches `4` and `4.0`).
+//! Numbers compare by value (`res=4` matches `4` and `4.0`). An axis value
+//! that sets nothing (the part of a matrix the axis does not apply to, e.g.
+//! the unfiltered cases of `density_diffusion`) is written `default`.
 //!
 //! A shard is the K-th of N disjoint parts: the cases sorted by id, every
 //! N-th starting at K (1-based). The parts cover the selection exactly once
@@ -164,8 +166,14 @@ fn describe_axis(axis: &Axis) -> String {
     }
 }
 
+/// How a filter names the axis value that sets no parameter.
+const UNSET: &str = "default";
+
 /// What a filter value may be written as, for the error message.
 fn offered(axis: &Axis, index: usize, key: &str) -> String {
+    if axis.values[index].is_empty() {
+        return UNSET.to_string();
+    }
     axis.values[index]
         .get(key)
         .map_or_else(|| axis.render(index), render_value)
@@ -179,7 +187,8 @@ fn value_matches(axis: &Axis, index: usize, key: &str, wanted: &str) -> bool {
         .get(key)
         .is_some_and(|v| scalar_matches(v, wanted));
     let by_axis = key == axis.name && (wanted == axis.render(index) || wanted == axis.token(index));
-    by_member || by_axis
+    let by_unset = axis.values[index].is_empty() && wanted == UNSET;
+    by_member || by_axis || by_unset
 }
 
 fn scalar_matches(value: &Value, wanted: &str) -> bool {
@@ -290,6 +299,30 @@ mod tests {
         let err = filtered("res=7").unwrap_err();
         assert!(
             err.0.ends_with("the values of res are 4, 5, 6, 10"),
+            "{err}"
+        );
+    }
+
+    /// open-questions: 4 delta-SPH cases (Molteni, Fourtakas at both c0)
+    /// and 2 Shepard cases among 57; the others set neither.
+    #[test]
+    fn default_selects_the_cases_an_axis_does_not_apply_to() {
+        let m = built_in("open-questions").unwrap();
+        let cases = m.cases(any_case).unwrap();
+        let count = |text: &str| {
+            let f = text.parse::<Filter>().unwrap();
+            f.apply(&m, cases.clone()).map(|c| c.len())
+        };
+        assert_eq!(count("density_diffusion=default"), Ok(53));
+        assert_eq!(count("shepard=default"), Ok(55));
+        assert_eq!(
+            count("density_diffusion=default,shepard=default,walls=dbc,res=6,c0=1484,q1=0.1"),
+            Ok(1)
+        );
+        let err = count("density_diffusion=none").unwrap_err();
+        assert!(
+            err.0
+                .ends_with("the values of density_diffusion are molteni, fourtakas, default"),
             "{err}"
         );
     }
