@@ -149,14 +149,17 @@ fn ahead_or_behind(lead: f64) -> &'static str {
     if lead > 0.0 { "ahead of" } else { "behind" }
 }
 
-/// Does DBC remove the front-ahead tendency? Matched penalty/dbc pairs.
+/// Does DBC remove the front-ahead tendency? Matched penalty/dbc pairs,
+/// over all of them and, when the speed of sound varies, at each c0 (the
+/// Monaghan viscosity scales with c0, so the two speeds answer differently).
 fn fronts_answer(study: &Study) -> Vec<String> {
     let pairs = matched_pairs(study, "walls", "penalty", "dbc");
     let Some((lead_p, lead_d, n)) = paired_means(&pairs, front_lead) else {
         return vec!["Penalty against DBC walls: not enough cases (no pair of finished cases that differ only in the wall model and have a front).".to_owned()];
     };
     let mut text = vec![format!(
-        "Over {n} pairs of cases that differ only in the wall model, the simulated front is on average {} {} the experiment's with penalty walls and {} {} it with DBC walls.",
+        "Over {} that differ only in the wall model, the simulated front is on average {} {} the experiment's with penalty walls and {} {} it with DBC walls.",
+        counted(n, "pair of cases", "pairs of cases"),
         cm(lead_p.abs()),
         ahead_or_behind(lead_p),
         cm(lead_d.abs()),
@@ -164,23 +167,82 @@ fn fronts_answer(study: &Study) -> Vec<String> {
     )];
     let sentence = match paired_means(&pairs, |c| case_front_shift(c, study.shift)) {
         Some((shift_p, shift_d, m)) => format!(
-            "The time shift that puts the simulated front on the experiment's is {shift_p:.3} s with penalty walls and {shift_d:.3} s with DBC walls (mean over {m} pairs; the comparison uses {:.3} s, and a larger best shift means the front runs ahead).",
+            "The time shift that puts the simulated front on the experiment's is {shift_p:.3} s with penalty walls and {shift_d:.3} s with DBC walls (mean over {}; the comparison uses {:.3} s, and a larger best shift means the front runs ahead).",
+            counted(m, "pair", "pairs"),
             study.shift
         ),
         None => "The front-based time shift: not enough cases (no pair has an experimental front within both simulated front tracks).".to_owned(),
     };
     text.push(sentence);
-    let verdict = if lead_p <= 0.0 {
+    text.extend(fronts_by_c0(study, &pairs));
+    text.push(front_verdict(lead_p, lead_d).to_owned());
+    text
+}
+
+/// One sentence per speed of sound of the matched wall pairs, when there
+/// is more than one.
+fn fronts_by_c0(study: &Study, pairs: &[(&Case, &Case)]) -> Vec<String> {
+    let mut speeds: Vec<String> = pairs.iter().map(|(a, _)| a.param("c0")).collect();
+    let by_value = |s: &String| s.parse::<f64>().unwrap_or(f64::INFINITY);
+    speeds.sort_by(|a, b| by_value(a).total_cmp(&by_value(b)).then_with(|| a.cmp(b)));
+    speeds.dedup();
+    if speeds.len() < 2 {
+        return Vec::new();
+    }
+    speeds
+        .iter()
+        .filter_map(|c0| {
+            let at_c0: Vec<(&Case, &Case)> =
+                pairs.iter().copied().filter(|(a, _)| a.param("c0") == *c0).collect();
+            let (lead_p, lead_d, n) = paired_means(&at_c0, front_lead)?;
+            let shifts = paired_means(&at_c0, |c| case_front_shift(c, study.shift))
+                .map(|(p, d, _)| format!("; front-based time shift {p:.3} s against {d:.3} s"))
+                .unwrap_or_default();
+            let c0_text = at_c0[0].0.row.params.get("c0").map(short_value).unwrap_or_default();
+            Some(format!(
+                "At c0 = {c0_text} ({}): the front is {} {} the experiment's with penalty walls and {} {} it with DBC walls{shifts}.",
+                counted(n, "pair", "pairs"),
+                cm(lead_p.abs()),
+                ahead_or_behind(lead_p),
+                cm(lead_d.abs()),
+                ahead_or_behind(lead_d),
+            ))
+        })
+        .collect()
+}
+
+/// The verdict from the mean front leads (m) with penalty and DBC walls.
+fn front_verdict(lead_p: f64, lead_d: f64) -> &'static str {
+    if lead_p <= 0.0 {
         "With penalty walls the front does not run ahead here, so there is no front-ahead tendency for DBC to remove."
+    } else if lead_d <= 0.0 && -lead_d > lead_p {
+        "DBC walls remove the front-ahead tendency, and overshoot: on average the DBC front lags the experiment's by more than the penalty front leads it."
     } else if lead_d <= 0.0 {
         "DBC walls remove the front-ahead tendency."
     } else if lead_d < lead_p {
         "DBC walls reduce the front-ahead tendency but do not remove it."
     } else {
         "DBC walls do not reduce the front-ahead tendency."
+    }
+}
+
+/// `1 pair`, `3 pairs`.
+fn counted(n: usize, one: &str, many: &str) -> String {
+    format!("{n} {}", if n == 1 { one } else { many })
+}
+
+/// Is `case` a configuration of the paper's model: not the modern preset
+/// and without the density filters LS-DYNA lacked (no delta-SPH, no
+/// Shepard filter; the paper's section 5 names them as the missing cure)?
+/// Walls, viscosity, resolution and c0 may be any.
+fn is_paper_model(case: &Case) -> bool {
+    let unset_or = |name: &str, off: &[&str]| {
+        let v = case.param(name);
+        v.is_empty() || off.contains(&v.as_str())
     };
-    text.push(verdict.to_owned());
-    text
+    case.param("preset") != "modern"
+        && unset_or("density_diffusion", &["none"])
+        && unset_or("shepard", &["0", "0.0"])
 }
 
 /// A mean error with its band, in percent: `12.1 % (band 11.0 to 17.8 %)`.
@@ -206,7 +268,9 @@ fn best_of<'a>(cases: impl Iterator<Item = &'a Case>) -> Option<&'a Case> {
     })
 }
 
-/// Does the modern preset beat every configuration of the paper?
+/// Does the modern preset beat every configuration of the paper? Each
+/// configuration of the paper's model ([`is_paper_model`]) counts with its
+/// best mean error over resolution.
 fn modern_answer(study: &Study) -> Vec<String> {
     let is_modern = |c: &&Case| c.param("preset") == "modern";
     let Some(modern) = best_of(study.cases.iter().filter(is_modern)) else {
@@ -214,36 +278,71 @@ fn modern_answer(study: &Study) -> Vec<String> {
             "Modern preset: not enough cases (no finished case with preset = modern).".to_owned(),
         ];
     };
-    let labels = Configurations::new(study);
-    let mut configurations: Vec<String> = Vec::new();
-    for case in study
-        .cases
-        .iter()
-        .filter(|c| !is_modern(c) && c.mean_error().is_some())
-    {
-        let label = labels.label(case);
-        if !configurations.contains(&label) {
-            configurations.push(label);
-        }
-    }
-    if configurations.is_empty() {
+    let bests = configuration_bests(study);
+    if bests.is_empty() {
         return vec![format!(
             "The modern preset's best mean error is {}, case {}; there is no finished case of the paper's model to compare with: not enough cases.",
             error_with_band(modern),
             modern.row.case_id
         )];
     }
-    let bests: Vec<&Case> = configurations
+    let (beaten, beyond_band) = beaten_by(modern, &bests);
+    let best_paper = best_of(bests.iter().copied()).expect("at least one configuration");
+    let verdict = if beaten == bests.len() {
+        "The modern preset beats every configuration of the paper's model in mean error"
+    } else {
+        "The modern preset does not beat every configuration of the paper's model"
+    };
+    let mut text = vec![
+        format!(
+            "The modern preset's best mean error is {}, case {}. It is lower than the best mean error (over resolution) of {beaten} of the {} of the paper's model (without density filters), and lower beyond both error bands for {beyond_band} of them.",
+            error_with_band(modern),
+            modern.row.case_id,
+            counted(bests.len(), "configuration", "configurations")
+        ),
+        format!(
+            "{verdict}; the best of those is {} with {}.",
+            best_paper.row.case_id,
+            error_with_band(best_paper)
+        ),
+    ];
+    let penalty: Vec<&Case> = bests
         .iter()
-        .filter_map(|label| {
-            best_of(
-                study
-                    .cases
-                    .iter()
-                    .filter(|c| !is_modern(c) && labels.label(c) == *label),
-            )
-        })
+        .copied()
+        .filter(|c| c.param("walls") == "penalty")
         .collect();
+    if !penalty.is_empty() && penalty.len() < bests.len() {
+        let (beaten, beyond_band) = beaten_by(modern, &penalty);
+        text.push(format!(
+            "With the paper's own (penalty) walls only: lower than {beaten} of the {} (beyond both bands for {beyond_band}); the best of those is {} with {}.",
+            counted(penalty.len(), "configuration", "configurations"),
+            best_of(penalty.iter().copied()).map_or_else(String::new, |c| c.row.case_id.clone()),
+            best_of(penalty.iter().copied()).map_or_else(String::new, error_with_band)
+        ));
+    }
+    text
+}
+
+/// The best case over resolution of each configuration of the paper's model.
+fn configuration_bests(study: &Study) -> Vec<&Case> {
+    let labels = Configurations::new(study);
+    let paper: Vec<&Case> = study
+        .cases
+        .iter()
+        .filter(|c| is_paper_model(c) && c.mean_error().is_some())
+        .collect();
+    let mut configurations: Vec<String> = paper.iter().map(|c| labels.label(c)).collect();
+    configurations.sort();
+    configurations.dedup();
+    configurations
+        .iter()
+        .filter_map(|label| best_of(paper.iter().copied().filter(|c| labels.label(c) == *label)))
+        .collect()
+}
+
+/// How many of `bests` `modern` has a lower mean error than, and how many
+/// it is lower than beyond both error bands.
+fn beaten_by(modern: &Case, bests: &[&Case]) -> (usize, usize) {
     let e = modern.mean_error().unwrap_or(f64::INFINITY);
     let beaten = bests
         .iter()
@@ -256,25 +355,7 @@ fn modern_answer(study: &Study) -> Vec<String> {
             .count(),
         None => 0,
     };
-    let best_paper = best_of(bests.iter().copied()).expect("at least one configuration");
-    let verdict = if beaten == bests.len() {
-        "The modern preset beats every configuration of the paper's model in mean error"
-    } else {
-        "The modern preset does not beat every configuration of the paper's model"
-    };
-    vec![
-        format!(
-            "The modern preset's best mean error is {}, case {}. It is lower than the best mean error (over resolution) of {beaten} of the {} configurations of the paper's model, and lower beyond both error bands for {beyond_band} of them.",
-            error_with_band(modern),
-            modern.row.case_id,
-            bests.len()
-        ),
-        format!(
-            "{verdict}; the best of those is {} with {}.",
-            best_paper.row.case_id,
-            error_with_band(best_paper)
-        ),
-    ]
+    (beaten, beyond_band)
 }
 
 /// How does the pressure noise change with c0, delta-SPH and Shepard?
@@ -290,7 +371,10 @@ fn noise_answer(study: &Study) -> Vec<String> {
     }
     let groups: Vec<String> = noise_groups(study)
         .iter()
-        .map(|g| format!("{}: {:.0} Pa ({} cases)", g.label, g.mean_pa, g.cases.len()))
+        .map(|g| {
+            let n = counted(g.cases.len(), "case", "cases");
+            format!("{}: {:.0} Pa ({n})", g.label, g.mean_pa)
+        })
         .collect();
     let mut text = vec![format!(
         "Mean noise per group (groups may differ in more than one parameter): {}.",
@@ -315,11 +399,12 @@ fn noise_answer(study: &Study) -> Vec<String> {
                     )
                 };
                 text.push(format!(
-                    "{param} = {} against {param} = {}: mean noise {:.0} Pa against {:.0} Pa over {n} pairs that differ only in {param}, a ratio of {:.2}.",
+                    "{param} = {} against {param} = {}: mean noise {:.0} Pa against {:.0} Pa over {} that differ only in {param}, a ratio of {:.2}.",
                     short(b),
                     short(a),
                     noise_b,
                     noise_a,
+                    counted(n, "pair", "pairs"),
                     noise_b / noise_a
                 ));
             }
@@ -447,6 +532,15 @@ mod tests {
                 1.0,
                 ahead(0.01),
             ),
+            // A density-filtered case is not a configuration of the paper's
+            // model: its 0.05 must not count.
+            case(
+                "f6",
+                json!({"walls": "dbc", "res": 6, "density_diffusion": "molteni"}),
+                0.05,
+                1.0,
+                ahead(0.01),
+            ),
             case(
                 "m4",
                 json!({"walls": "dbc", "res": 4, "preset": "modern"}),
@@ -466,14 +560,47 @@ mod tests {
         );
         let modern = modern_answer(&s);
         assert!(
-            modern[0].starts_with("The modern preset's best mean error is 10.0 % (band 9.0 to 12.0 %), case m4. It is lower than the best mean error (over resolution) of 1 of the 2 configurations of the paper's model, and lower beyond both error bands for 0 of them."),
+            modern[0].starts_with("The modern preset's best mean error is 10.0 % (band 9.0 to 12.0 %), case m4. It is lower than the best mean error (over resolution) of 1 of the 2 configurations of the paper's model (without density filters), and lower beyond both error bands for 0 of them."),
             "{}",
             modern[0]
         );
-        assert!(
-            modern[1].starts_with("The modern preset does not beat every configuration"),
-            "{}",
-            modern[1]
+        assert_eq!(
+            modern[1],
+            "The modern preset does not beat every configuration of the paper's model; the best of those is d6 with 9.0 % (band 8.0 to 11.0 %)."
+        );
+        assert_eq!(
+            modern[2],
+            "With the paper's own (penalty) walls only: lower than 1 of the 1 configuration (beyond both bands for 0); the best of those is p6 with 12.0 % (band 11.0 to 14.0 %)."
+        );
+    }
+
+    /// One pair at each c0: at 12.1 the penalty front leads by 5 cm and
+    /// DBC's by 1 cm; at 1484 penalty lags by 1 cm, DBC by 9 cm. Means: +2
+    /// and -4 cm, so DBC removes the lead and overshoots. Front shifts
+    /// (fronts x + d at t_exp 0.2, 0.3 s, experiment 1.0, 1.2 m, run shift
+    /// 0.043 s): d = 0.05 reaches 1.2 m at t_sim 0.157 + 0.15/0.2 x 0.1 =
+    /// 0.232, shift 0.068; d = 0.01: 0.252, 0.048; d = -0.01 reaches 1.0 m
+    /// at 0.162, 0.038; d = -0.09: 0.202, -0.002.
+    #[test]
+    fn the_wall_answer_is_given_at_each_c0_and_names_an_overshoot() {
+        let ahead = |d: f64| [(1.0 + d, 1.0), (1.2 + d, 1.2)];
+        let pair = |walls: &str, c0: f64, d: f64| {
+            let id = format!("{walls}{c0}");
+            case(&id, json!({"walls": walls, "c0": c0}), 0.1, 1.0, ahead(d))
+        };
+        let s = study(vec![
+            pair("penalty", 12.1, 0.05),
+            pair("dbc", 12.1, 0.01),
+            pair("penalty", 1484.0, -0.01),
+            pair("dbc", 1484.0, -0.09),
+        ]);
+        assert_eq!(
+            fronts_answer(&s)[2..],
+            [
+                "At c0 = 12.1 (1 pair): the front is 5.0 cm ahead of the experiment's with penalty walls and 1.0 cm ahead of it with DBC walls; front-based time shift 0.068 s against 0.048 s.",
+                "At c0 = 1484 (1 pair): the front is 1.0 cm behind the experiment's with penalty walls and 9.0 cm behind it with DBC walls; front-based time shift 0.038 s against -0.002 s.",
+                "DBC walls remove the front-ahead tendency, and overshoot: on average the DBC front lags the experiment's by more than the penalty front leads it.",
+            ]
         );
     }
 
