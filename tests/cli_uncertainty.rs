@@ -5,17 +5,26 @@
 use std::path::Path;
 use std::process::Command;
 
-fn wetbed(args: &[&str], paths: &[&Path]) {
-    let out = Command::new(env!("CARGO_BIN_EXE_wetbed"))
+fn wetbed_output(args: &[&str], paths: &[&Path]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_wetbed"))
         .args(args)
         .args(paths)
         .output()
-        .expect("the wetbed binary runs");
+        .expect("the wetbed binary runs")
+}
+
+fn wetbed(args: &[&str], paths: &[&Path]) {
+    let out = wetbed_output(args, paths);
     assert!(
         out.status.success(),
         "wetbed {args:?} failed: {}",
         String::from_utf8_lossy(&out.stderr)
     );
+}
+
+fn metrics(post: &Path) -> serde_json::Value {
+    let text = std::fs::read_to_string(post.join("metrics.json")).expect("post wrote metrics.json");
+    serde_json::from_str(&text).unwrap()
 }
 
 #[test]
@@ -81,4 +90,29 @@ fn the_d38_mean_error_is_unchanged_and_its_band_brackets_it() {
         .sum::<f64>()
         / 8.0;
     assert!((mean_down - down).abs() < 1e-15);
+
+    // --profile-offset: the mean error does not depend on it; a wider
+    // offset widens the band, 0 closes it; a negative one is bad input.
+    let post_with = |offset: &str| {
+        let out = tmp.path().join(format!("post-{offset}"));
+        wetbed(
+            &["post", "--profile-offset", offset, "--out"],
+            &[&out, &run],
+        );
+        metrics(&out)
+    };
+    let wide = post_with("0.014");
+    assert_eq!(wide["profile_offset"].as_f64(), Some(0.014));
+    assert_eq!(wide["mean_error"].as_f64(), Some(mean));
+    assert!(wide["mean_error_high"].as_f64().unwrap() > f("mean_error_high"));
+    let none = post_with("0");
+    assert_eq!(none["mean_error_low"].as_f64(), Some(mean));
+    assert_eq!(none["mean_error_high"].as_f64(), Some(mean));
+    let bad = wetbed_output(
+        &["post", "--profile-offset=-0.01", "--out"],
+        &[&tmp.path().join("bad"), &run],
+    );
+    assert_eq!(bad.status.code(), Some(2));
+    let stderr = String::from_utf8_lossy(&bad.stderr);
+    assert!(stderr.contains("profile offset"), "{stderr}");
 }

@@ -60,7 +60,7 @@ pub use error::PostError;
 pub use grid::{
     FLOW_FIELDS, GridFields, GridSpec, NodeValues, barycentric_value, interpolate_to_grid,
 };
-pub use overlap::{OverlapError, overlap_error, point_in_polygon};
+pub use overlap::{DEFAULT_PROFILE_OFFSET, OverlapError, overlap_error, point_in_polygon};
 pub use pipeline::{
     DEFAULT_SHIFT, Metrics, PostOptions, Shift, ShiftPoint, TIME_TOLERANCE, TimeMetrics, post_run,
     state_at,

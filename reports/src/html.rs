@@ -6,7 +6,7 @@ use std::fmt::Write;
 use crate::figure::FigureFiles;
 use crate::figures::BuiltFigure;
 use crate::inputs::TimeMetrics;
-use crate::study::{Case, Study, value_text};
+use crate::study::{Case, Study, short_value, value_text};
 
 /// The page's style sheet.
 const CSS: &str = "
@@ -212,11 +212,14 @@ impl<'a> Page<'a> {
             });
             let noise = number(row.pressure_noise_pa, 0);
             let _ = write!(self.out, "<td>{band}</td><td>{noise}</td>");
+            // Numbers to 4 significant digits here; the case's own table
+            // below gives every parameter in full.
             for axis in &s.axes {
+                let value = row.params.get(&axis.name).map(short_value);
                 let _ = write!(
                     self.out,
                     "<td class=\"text\">{}</td>",
-                    escape(&case.param(&axis.name))
+                    escape(&value.unwrap_or_default())
                 );
             }
             let _ = writeln!(

@@ -33,6 +33,11 @@ pub struct PostArgs {
     /// Grid spacing, m.
     #[arg(long, default_value_t = 0.001)]
     grid: f64,
+    /// The error band's vertical offset, m: the errors against the
+    /// experimental profile moved down and up by it bracket the mean error
+    /// (0.007: the digitising scatter of the SPHERIC profiles; 0 for no band).
+    #[arg(long, default_value_t = wetbed_postproc::DEFAULT_PROFILE_OFFSET, value_name = "M")]
+    profile_offset: f64,
     /// Grid window X0,X1,Y0,Y1 in m (default: the reference's x window, y from 0 up over the fluid).
     #[arg(long, value_parser = parse_window)]
     window: Option<[f64; 4]>,
@@ -51,7 +56,7 @@ pub struct PostArgs {
     /// Format of the dumps.
     #[arg(long, default_value = "wetbed", value_parser = ["wetbed", "csv", "dualsphysics-csv", "vtk"])]
     format: String,
-    /// Column mapping for csv/vtk: x=NAME,y=NAME,vx=NAME,vy=NAME,p=NAME,rho=NAME[,id=NAME,kind=NAME,fluid=V], or a .toml file.
+    /// Column mapping for csv/vtk: x=NAME,y=NAME,vx=NAME,vy=NAME,p=NAME,rho=NAME[,id=NAME,kind=NAME,fluid=V,scale=FACTOR], or a .toml file (scale converts lengths and velocities to m and m/s, e.g. 0.001 for mm).
     #[arg(long)]
     columns: Option<String>,
     /// A file listing `file time` per line (csv and vtk dumps carry no time).
@@ -136,6 +141,7 @@ pub fn execute(args: PostArgs) -> anyhow::Result<()> {
         reference: args.reference.clone(),
         shift: args.shift,
         grid: args.grid,
+        profile_offset: args.profile_offset,
         window: args.window,
         arc_radius: args.arc_radius,
         dummy_spacing: args.dummy_spacing,
