@@ -962,7 +962,7 @@ pub fn noise_figure(groups: &[NoiseGroup]) -> Option<BuiltFigure> {
     let bars = groups
         .iter()
         .map(|g| BarGroup {
-            label: g.label.clone(),
+            label: g.chart_label.clone(),
             bars: vec![Bar {
                 series: SERIES.to_owned(),
                 value: Some(g.mean_pa.log10()),

@@ -16,6 +16,9 @@ pub const NOISE_PARAMS: [&str; 4] = ["c0", "density_diffusion", "delta", "shepar
 pub struct NoiseGroup {
     /// `c0 = 1484, density_diffusion = none`; `all cases` when none varies.
     pub label: String,
+    /// The same in short lines for a chart's axis: `c0 = 1484`,
+    /// `diffusion none`, `no Shepard`.
+    pub chart_label: String,
     /// Case ids with a noise value.
     pub cases: Vec<String>,
     /// Their noise, Pa.
@@ -51,6 +54,28 @@ pub fn noise_label(case: &Case, params: &[&str]) -> String {
         .join(", ")
 }
 
+/// [`noise_label`] in short lines, one per parameter, for a chart axis.
+pub fn noise_chart_label(case: &Case, params: &[&str]) -> String {
+    if params.is_empty() {
+        return "all cases".to_owned();
+    }
+    let line = |p: &str| {
+        let value = case.row.params.get(p).map(short_value).unwrap_or_default();
+        match (p, value.as_str()) {
+            ("density_diffusion", "") => "diffusion none".to_owned(),
+            ("density_diffusion", v) => format!("diffusion {v}"),
+            ("shepard", "" | "0") => "no Shepard".to_owned(),
+            ("shepard", v) => format!("Shepard {v}"),
+            (p, v) => format!("{p} = {v}"),
+        }
+    };
+    params
+        .iter()
+        .map(|p| line(p))
+        .collect::<Vec<_>>()
+        .join("\n")
+}
+
 /// The noise of a case, Pa, when it finished and has a probe.
 pub fn case_noise(case: &Case) -> Option<f64> {
     case.row
@@ -73,6 +98,7 @@ pub fn noise_groups(study: &Study) -> Vec<NoiseGroup> {
             None => {
                 groups.push(NoiseGroup {
                     label,
+                    chart_label: noise_chart_label(case, &params),
                     cases: Vec::new(),
                     noise_pa: Vec::new(),
                     mean_pa: 0.0,

@@ -624,6 +624,31 @@ mod tests {
         );
     }
 
+    /// The chart's group labels: one short line per varying noise
+    /// parameter, groups quietest first.
+    #[test]
+    fn noise_groups_have_short_chart_labels() {
+        let still = [(1.0, 1.0), (1.2, 1.2)];
+        let filters = |d: &str, n: u32| json!({"c0": 12.1, "density_diffusion": d, "shepard": n});
+        let s = study(vec![
+            case("plain", filters("none", 0), 0.1, 3.0, still),
+            case("delta", filters("fourtakas", 0), 0.1, 1.0, still),
+            case("shepard", filters("none", 30), 0.1, 2.0, still),
+        ]);
+        let labels: Vec<String> = noise_groups(&s)
+            .into_iter()
+            .map(|g| g.chart_label)
+            .collect();
+        assert_eq!(
+            labels,
+            [
+                "diffusion fourtakas\nno Shepard",
+                "diffusion none\nShepard 30",
+                "diffusion none\nno Shepard"
+            ]
+        );
+    }
+
     /// The simulated front x = 1 + 2 t_sim, sampled at t_exp = 0.2, 0.3,
     /// 0.4 s with the shift 0.043 s (t_sim 0.157, 0.257, 0.357: x = 1.314,
     /// 1.514, 1.714 m); the experiment's front is x = 1 + 2 (t_exp - 0.06):

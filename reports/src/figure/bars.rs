@@ -23,7 +23,7 @@ pub struct Bar {
 /// A group of bars sharing one label on the x axis.
 #[derive(Debug, Clone)]
 pub struct BarGroup {
-    /// Label under the group.
+    /// Label under the group; `\n` breaks it into lines.
     pub label: String,
     /// The bars, in any order (placed by their series).
     pub bars: Vec<Bar>,
@@ -45,6 +45,9 @@ pub struct BarPanel {
     /// Decimals of the printed values.
     pub decimals: usize,
 }
+
+/// Height of one line of a group label, px (the axis font is 17 px).
+const LABEL_LINE: i32 = 20;
 
 /// Fraction of a group's width that its bars fill.
 const GROUP_FILL: f64 = 0.84;
@@ -75,6 +78,12 @@ impl BarPanel {
         if top > 0.0 { top * 1.35 } else { 1.0 }
     }
 
+    /// Lines of the tallest group label.
+    fn label_lines(&self) -> i32 {
+        let most = self.groups.iter().map(|g| g.label.lines().count()).max();
+        most.unwrap_or(1).max(1) as i32
+    }
+
     /// Draws the panel into `area`.
     pub(super) fn draw<DB: DrawingBackend>(
         &self,
@@ -82,10 +91,11 @@ impl BarPanel {
     ) -> Result<(), String> {
         let err = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
         let groups = self.groups.len().max(1) as f64;
+        let extra_lines = self.label_lines() - 1;
         let mut chart = ChartBuilder::on(area)
             .caption(&self.caption, style::caption_font())
             .margin(12)
-            .x_label_area_size(64)
+            .x_label_area_size(64 + LABEL_LINE * extra_lines)
             .y_label_area_size(64)
             .build_cartesian_2d(0.0..groups, 0.0..self.y_max())
             .map_err(err)?;
@@ -122,18 +132,20 @@ impl BarPanel {
         for (g, group) in self.groups.iter().enumerate() {
             let (px, py) = chart.backend_coord(&(g as f64 + 0.5, 0.0));
             let (ox, oy) = area.get_base_pixel();
-            area.draw(&Text::new(
-                group.label.clone(),
-                (px - ox, py - oy + 8),
-                style::axis_font().pos(centered_top),
-            ))
-            .map_err(err)?;
+            for (i, line) in group.label.lines().enumerate() {
+                area.draw(&Text::new(
+                    line.to_owned(),
+                    (px - ox, py - oy + 8 + LABEL_LINE * i as i32),
+                    style::axis_font().pos(centered_top),
+                ))
+                .map_err(err)?;
+            }
         }
         let (px, py) = chart.backend_coord(&(groups / 2.0, 0.0));
         let (ox, oy) = area.get_base_pixel();
         area.draw(&Text::new(
             self.x_label.clone(),
-            (px - ox, py - oy + 34),
+            (px - ox, py - oy + 34 + LABEL_LINE * extra_lines),
             style::label_font().pos(centered_top),
         ))
         .map_err(err)?;
