@@ -179,8 +179,8 @@ fn fronts_answer(study: &Study) -> Vec<String> {
     text
 }
 
-/// One sentence per speed of sound of the matched wall pairs, when there
-/// is more than one.
+/// One sentence per speed of sound of the matched wall pairs, with its
+/// verdict, when there is more than one.
 fn fronts_by_c0(study: &Study, pairs: &[(&Case, &Case)]) -> Vec<String> {
     let mut speeds: Vec<String> = pairs.iter().map(|(a, _)| a.param("c0")).collect();
     let by_value = |s: &String| s.parse::<f64>().unwrap_or(f64::INFINITY);
@@ -200,12 +200,13 @@ fn fronts_by_c0(study: &Study, pairs: &[(&Case, &Case)]) -> Vec<String> {
                 .unwrap_or_default();
             let c0_text = at_c0[0].0.row.params.get("c0").map(short_value).unwrap_or_default();
             Some(format!(
-                "At c0 = {c0_text} ({}): the front is {} {} the experiment's with penalty walls and {} {} it with DBC walls{shifts}.",
+                "At c0 = {c0_text} ({}): the front is {} {} the experiment's with penalty walls and {} {} it with DBC walls{shifts}. {}",
                 counted(n, "pair", "pairs"),
                 cm(lead_p.abs()),
                 ahead_or_behind(lead_p),
                 cm(lead_d.abs()),
                 ahead_or_behind(lead_d),
+                front_verdict(lead_p, lead_d)
             ))
         })
         .collect()
@@ -597,8 +598,8 @@ mod tests {
         assert_eq!(
             fronts_answer(&s)[2..],
             [
-                "At c0 = 12.1 (1 pair): the front is 5.0 cm ahead of the experiment's with penalty walls and 1.0 cm ahead of it with DBC walls; front-based time shift 0.068 s against 0.048 s.",
-                "At c0 = 1484 (1 pair): the front is 1.0 cm behind the experiment's with penalty walls and 9.0 cm behind it with DBC walls; front-based time shift 0.038 s against -0.002 s.",
+                "At c0 = 12.1 (1 pair): the front is 5.0 cm ahead of the experiment's with penalty walls and 1.0 cm ahead of it with DBC walls; front-based time shift 0.068 s against 0.048 s. DBC walls reduce the front-ahead tendency but do not remove it.",
+                "At c0 = 1484 (1 pair): the front is 1.0 cm behind the experiment's with penalty walls and 9.0 cm behind it with DBC walls; front-based time shift 0.038 s against -0.002 s. With penalty walls the front does not run ahead here, so there is no front-ahead tendency for DBC to remove.",
                 "DBC walls remove the front-ahead tendency, and overshoot: on average the DBC front lags the experiment's by more than the penalty front leads it.",
             ]
         );
