@@ -312,13 +312,14 @@ fn modern_answer(study: &Study) -> Vec<String> {
         .copied()
         .filter(|c| c.param("walls") == "penalty")
         .collect();
-    if !penalty.is_empty() && penalty.len() < bests.len() {
+    let best_penalty = best_of(penalty.iter().copied());
+    if let Some(best_penalty) = best_penalty.filter(|_| penalty.len() < bests.len()) {
         let (beaten, beyond_band) = beaten_by(modern, &penalty);
         text.push(format!(
             "With the paper's own (penalty) walls only: lower than {beaten} of the {} (beyond both bands for {beyond_band}); the best of those is {} with {}.",
             counted(penalty.len(), "configuration", "configurations"),
-            best_of(penalty.iter().copied()).map_or_else(String::new, |c| c.row.case_id.clone()),
-            best_of(penalty.iter().copied()).map_or_else(String::new, error_with_band)
+            best_penalty.row.case_id,
+            error_with_band(best_penalty)
         ));
     }
     text
