@@ -39,41 +39,41 @@ pub fn varying_noise_params(study: &Study) -> Vec<&'static str> {
         .collect()
 }
 
-/// The noise group label of a case.
+/// The noise group label of a case: `c0 = 1484, density_diffusion = none`.
 pub fn noise_label(case: &Case, params: &[&str]) -> String {
+    noise_parts(case, params, |p, v| format!("{p} = {v}")).join(", ")
+}
+
+/// [`noise_label`] in short lines, one per parameter, for a chart axis:
+/// `c0 = 1484`, `diffusion none`, `no Shepard`.
+pub fn noise_chart_label(case: &Case, params: &[&str]) -> String {
+    let line = |p: &str, v: &str| match (p, v) {
+        ("density_diffusion", "") => "diffusion none".to_owned(),
+        ("density_diffusion", v) => format!("diffusion {v}"),
+        ("shepard", "" | "0") => "no Shepard".to_owned(),
+        ("shepard", v) => format!("Shepard {v}"),
+        (p, v) => format!("{p} = {v}"),
+    };
+    noise_parts(case, params, line).join("\n")
+}
+
+/// One `describe(parameter, short value)` per parameter of `params`;
+/// `all cases` alone when there is none.
+fn noise_parts(
+    case: &Case,
+    params: &[&str],
+    describe: impl Fn(&str, &str) -> String,
+) -> Vec<String> {
     if params.is_empty() {
-        return "all cases".to_owned();
+        return vec!["all cases".to_owned()];
     }
     params
         .iter()
         .map(|p| {
             let value = case.row.params.get(*p).map(short_value).unwrap_or_default();
-            format!("{p} = {value}")
+            describe(p, &value)
         })
-        .collect::<Vec<_>>()
-        .join(", ")
-}
-
-/// [`noise_label`] in short lines, one per parameter, for a chart axis.
-pub fn noise_chart_label(case: &Case, params: &[&str]) -> String {
-    if params.is_empty() {
-        return "all cases".to_owned();
-    }
-    let line = |p: &str| {
-        let value = case.row.params.get(p).map(short_value).unwrap_or_default();
-        match (p, value.as_str()) {
-            ("density_diffusion", "") => "diffusion none".to_owned(),
-            ("density_diffusion", v) => format!("diffusion {v}"),
-            ("shepard", "" | "0") => "no Shepard".to_owned(),
-            ("shepard", v) => format!("Shepard {v}"),
-            (p, v) => format!("{p} = {v}"),
-        }
-    };
-    params
-        .iter()
-        .map(|p| line(p))
-        .collect::<Vec<_>>()
-        .join("\n")
+        .collect()
 }
 
 /// The noise of a case, Pa, when it finished and has a probe.

@@ -158,12 +158,9 @@ fn fronts_answer(study: &Study) -> Vec<String> {
         return vec!["Penalty against DBC walls: not enough cases (no pair of finished cases that differ only in the wall model and have a front).".to_owned()];
     };
     let mut text = vec![format!(
-        "Over {} that differ only in the wall model, the simulated front is on average {} {} the experiment's with penalty walls and {} {} it with DBC walls.",
+        "Over {} that differ only in the wall model, the simulated front is on average {}.",
         counted(n, "pair of cases", "pairs of cases"),
-        cm(lead_p.abs()),
-        ahead_or_behind(lead_p),
-        cm(lead_d.abs()),
-        ahead_or_behind(lead_d)
+        wall_leads(lead_p, lead_d)
     )];
     let sentence = match paired_means(&pairs, |c| case_front_shift(c, study.shift)) {
         Some((shift_p, shift_d, m)) => format!(
@@ -192,24 +189,42 @@ fn fronts_by_c0(study: &Study, pairs: &[(&Case, &Case)]) -> Vec<String> {
     speeds
         .iter()
         .filter_map(|c0| {
-            let at_c0: Vec<(&Case, &Case)> =
-                pairs.iter().copied().filter(|(a, _)| a.param("c0") == *c0).collect();
+            let at_c0: Vec<(&Case, &Case)> = pairs
+                .iter()
+                .copied()
+                .filter(|(a, _)| a.param("c0") == *c0)
+                .collect();
             let (lead_p, lead_d, n) = paired_means(&at_c0, front_lead)?;
             let shifts = paired_means(&at_c0, |c| case_front_shift(c, study.shift))
                 .map(|(p, d, _)| format!("; front-based time shift {p:.3} s against {d:.3} s"))
                 .unwrap_or_default();
-            let c0_text = at_c0[0].0.row.params.get("c0").map(short_value).unwrap_or_default();
+            let c0_text = at_c0[0]
+                .0
+                .row
+                .params
+                .get("c0")
+                .map(short_value)
+                .unwrap_or_default();
             Some(format!(
-                "At c0 = {c0_text} ({}): the front is {} {} the experiment's with penalty walls and {} {} it with DBC walls{shifts}. {}",
+                "At c0 = {c0_text} ({}): the front is {}{shifts}. {}",
                 counted(n, "pair", "pairs"),
-                cm(lead_p.abs()),
-                ahead_or_behind(lead_p),
-                cm(lead_d.abs()),
-                ahead_or_behind(lead_d),
+                wall_leads(lead_p, lead_d),
                 front_verdict(lead_p, lead_d)
             ))
         })
         .collect()
+}
+
+/// `4.0 cm ahead of the experiment's with penalty walls and 1.0 cm behind
+/// it with DBC walls`, from the mean front leads (m).
+fn wall_leads(lead_p: f64, lead_d: f64) -> String {
+    format!(
+        "{} {} the experiment's with penalty walls and {} {} it with DBC walls",
+        cm(lead_p.abs()),
+        ahead_or_behind(lead_p),
+        cm(lead_d.abs()),
+        ahead_or_behind(lead_d)
+    )
 }
 
 /// The verdict from the mean front leads (m) with penalty and DBC walls.
