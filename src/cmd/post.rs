@@ -5,7 +5,7 @@ use anyhow::Context;
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
 use std::path::{Path, PathBuf};
-use wetbed_postproc::read::{ColumnMap, DumpFormat, Preset, SourceOptions};
+use wetbed_postproc::read::{FORMATS, SourceOptions, parse_number_list, parse_tank};
 use wetbed_postproc::{
     Gauges, Metrics, NO_REFERENCE, PostError, PostOptions, RunSurfaces, Shift, SurfacePost,
     SurfaceTimes, post_run, post_surfaces, run_surfaces,
@@ -102,108 +102,47 @@ pub struct PostFlags {
     tank: Option<(f64, f64)>,
 }
 
-fn parse_numbers(s: &str, n: usize) -> Result<Vec<f64>, String> {
-    let v: Vec<f64> = s
-        .split(',')
-        .map(|t| {
-            t.trim()
-                .parse::<f64>()
-                .map_err(|_| format!("{t:?} is not a number"))
-        })
-        .collect::<Result<_, _>>()?;
-    if v.len() != n || v.iter().any(|x| !x.is_finite()) {
-        return Err(format!("expected {n} comma-separated numbers, found {s:?}"));
-    }
-    Ok(v)
-}
 
 fn parse_shift(s: &str) -> Result<Shift, String> {
     if s == "auto" {
         return Ok(Shift::AUTO);
     }
     if let Some(range) = s.strip_prefix("auto:") {
-        let v = parse_numbers(range, 3)?;
+        let v = parse_number_list(range, 3)?;
         return Ok(Shift::Auto {
             min: v[0],
             max: v[1],
             step: v[2],
         });
     }
-    let v = parse_numbers(s, 1).map_err(|_| format!("expected seconds or `auto`, found {s:?}"))?;
+    let v = parse_number_list(s, 1).map_err(|_| format!("expected seconds or `auto`, found {s:?}"))?;
     Ok(Shift::Fixed(v[0]))
 }
 
 fn parse_window(s: &str) -> Result<[f64; 4], String> {
-    let v = parse_numbers(s, 4)?;
+    let v = parse_number_list(s, 4)?;
     Ok([v[0], v[1], v[2], v[3]])
 }
 
 /// One position in m (a finite number).
 fn parse_position(s: &str) -> Result<f64, String> {
-    parse_numbers(s, 1)
+    parse_number_list(s, 1)
         .map(|v| v[0])
         .map_err(|_| format!("expected a position in m, found {s:?}"))
 }
 
 /// A duration >= 0 s.
 fn parse_duration(s: &str) -> Result<f64, String> {
-    parse_numbers(s, 1)
+    parse_number_list(s, 1)
         .ok()
         .map(|v| v[0])
         .filter(|t| *t >= 0.0)
         .ok_or_else(|| format!("expected a duration >= 0 in s, found {s:?}"))
 }
 
-/// The dump formats `--format` takes.
-pub const FORMATS: [&str; 5] = [
-    "wetbed",
-    "csv",
-    "dualsphysics-csv",
-    "dualsphysics-bi4",
-    "vtk",
-];
-
-/// How to open a run: its format (one of [`FORMATS`]), the column mapping
-/// of csv and vtk dumps, a times file and the tank walls.
-pub fn source_options(
-    format: &str,
-    columns: Option<&str>,
-    times: Option<PathBuf>,
-    tank: Option<(f64, f64)>,
-) -> Result<SourceOptions, String> {
-    let map = |preset| match columns {
-        Some(spec) => ColumnMap::parse(spec, ColumnMap::preset(preset)).map_err(|e| e.to_string()),
-        None => Ok(ColumnMap::preset(preset)),
-    };
-    let format = match format {
-        "wetbed" => DumpFormat::Wetbed,
-        "csv" => DumpFormat::Csv(map(Preset::Plain)?),
-        "dualsphysics-csv" => DumpFormat::DualSphysicsCsv,
-        "dualsphysics-bi4" => DumpFormat::DualSphysicsBi4,
-        "vtk" => DumpFormat::Vtk(map(Preset::Vtk)?),
-        other => {
-            return Err(format!(
-                "unknown format {other:?}: expected one of {}",
-                FORMATS.join(", ")
-            ));
-        }
-    };
-    Ok(SourceOptions {
-        format,
-        times,
-        tank,
-    })
-}
-
-/// `X0,X1` of `--tank`, m.
-pub fn parse_tank(s: &str) -> Result<(f64, f64), String> {
-    let v = parse_numbers(s, 2)?;
-    Ok((v[0], v[1]))
-}
-
 impl PostFlags {
     fn source(&self) -> anyhow::Result<SourceOptions> {
-        source_options(
+        SourceOptions::named(
             &self.format,
             self.columns.as_deref(),
             self.times.clone(),

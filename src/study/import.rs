@@ -30,7 +30,7 @@ use serde_json::{Value, json};
 use super::engine::PostSettings;
 use super::matrix::{Case, Params, folder_name_problem};
 use super::runner::Engine;
-use crate::cmd::post::{FORMATS, parse_tank, source_options};
+use wetbed_postproc::read::{FORMATS, SourceOptions, parse_tank};
 use crate::exit::bad_input;
 
 /// File name of an imported case's record of its source.
@@ -261,7 +261,7 @@ fn run_of_row(
         None => None,
     };
     let columns = cell("columns").map(str::to_string);
-    source_options(&format, columns.as_deref(), times.clone(), tank).map_err(|e| {
+    SourceOptions::named(&format, columns.as_deref(), times.clone(), tank).map_err(|e| {
         let column = if FORMATS.contains(&format.as_str()) {
             at("columns")
         } else {
@@ -353,7 +353,7 @@ impl Engine for ImportEngine {
 
     fn post(&self, dir: &Path, bar: &ProgressBar) -> Result<(), String> {
         let run = self.run_of(dir)?;
-        let source = source_options(
+        let source = SourceOptions::named(
             &run.format,
             run.columns.as_deref(),
             run.times.clone(),

@@ -8,6 +8,7 @@
 
 mod bi4;
 mod columns;
+mod named;
 mod parquet;
 mod run_json;
 mod table;
@@ -18,6 +19,7 @@ pub use bi4::{
     tait_pressure,
 };
 pub use columns::{ColumnMap, Preset};
+pub use named::{FORMATS, parse_number_list, parse_tank};
 pub use parquet::read_wetbed_dump;
 pub use run_json::{GateJson, RunJson, WallJson, read_run_json};
 pub use table::{read_csv_dump, read_dualsphysics_csv};
