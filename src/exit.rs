@@ -55,7 +55,10 @@ pub fn blow_up(err: impl fmt::Display) -> anyhow::Error {
 /// Prints the error on one line (with its causes) and picks the exit code.
 pub fn report(err: &anyhow::Error) -> ExitCode {
     eprintln!("error: {err:#}");
-    let code = if err.chain().any(|e| e.is::<BadInput>()) {
+    let user_input = |e: &(dyn std::error::Error + 'static)| {
+        e.is::<BadInput>() || matches!(e.downcast_ref(), Some(wetbed_study::StudyError::Input(_)))
+    };
+    let code = if err.chain().any(user_input) {
         BAD_INPUT
     } else if err.chain().any(|e| e.is::<BlowUp>()) {
         BLOW_UP

@@ -7,7 +7,6 @@
 
 mod cmd;
 mod exit;
-mod study;
 
 use clap::{Parser, Subcommand};
 

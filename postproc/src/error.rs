@@ -73,3 +73,12 @@ impl PostError {
         ) || matches!(self, PostError::Io { source, .. } if matches!(source.kind(), NotFound | IsADirectory))
     }
 }
+
+impl From<wetbed_io::ReadError> for PostError {
+    fn from(err: wetbed_io::ReadError) -> Self {
+        match err {
+            wetbed_io::ReadError::Io { path, source } => PostError::Io { path, source },
+            wetbed_io::ReadError::Invalid { path, message } => PostError::Input { path, message },
+        }
+    }
+}

@@ -45,7 +45,9 @@ mod dummies;
 mod error;
 mod floor;
 mod grid;
+mod metrics;
 mod neighbours;
+pub mod noise;
 mod output;
 mod overlap;
 mod pipeline;
@@ -69,10 +71,11 @@ pub use floor::{
 pub use grid::{
     FLOW_FIELDS, GridFields, GridSpec, NodeValues, barycentric_value, interpolate_to_grid,
 };
+pub use metrics::{METRIC_VERSION, Metrics, ShiftPoint, TimeMetrics};
 pub use overlap::{DEFAULT_PROFILE_OFFSET, OverlapError, overlap_error, point_in_polygon};
 pub use pipeline::{
-    DEFAULT_SHIFT, DEFAULT_TIME_TOLERANCE, Metrics, PostOptions, Shift, ShiftPoint, State,
-    TimeMetrics, grid_window, post_run, state_at,
+    DEFAULT_SHIFT, DEFAULT_TIME_TOLERANCE, PostOptions, Shift, State, grid_window, post_run,
+    state_at,
 };
 pub use snapshot::Snapshot;
 pub use stages::{

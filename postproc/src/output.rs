@@ -6,6 +6,7 @@ use crate::{GridFields, GridSpec, PostError};
 use polars::prelude::*;
 use std::io::Write;
 use std::path::Path;
+use wetbed_io::layout::METRICS_JSON;
 
 /// Writes `path` through `fill` with the one atomic, durable writer of the
 /// workspace ([`wetbed_io::write_atomically`]: a temporary sibling, removed
@@ -57,12 +58,12 @@ impl Staging {
             .map(|entry| entry.map(|e| e.file_name()))
             .collect::<Result<Vec<_>, _>>()
             .map_err(read)?;
-        names.sort_by_key(|name| (name == "metrics.json", name.clone()));
+        names.sort_by_key(|name| (name == METRICS_JSON, name.clone()));
         let sync = || {
             wetbed_io::sync_directory(&self.out_dir).map_err(|e| PostError::io(&self.out_dir, e))
         };
         for name in names {
-            if name == "metrics.json" {
+            if name == METRICS_JSON {
                 sync()?;
             }
             let target = self.out_dir.join(&name);
@@ -201,6 +202,7 @@ pub fn write_grid(path: &Path, grid: &GridFields) -> Result<(), PostError> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use wetbed_io::layout;
 
     /// Staged files reach the output directory only when published; an
     /// unpublished staging directory disappears and leaves it as it was.
@@ -214,7 +216,7 @@ mod tests {
         assert_eq!(std::fs::read_dir(&out).unwrap().count(), 0);
         let staging = Staging::new(&out).unwrap();
         write_text(&staging.path().join("eta_00.csv"), "b").unwrap();
-        write_text(&staging.path().join("metrics.json"), "{}").unwrap();
+        write_text(&layout::metrics_json(staging.path()), "{}").unwrap();
         staging.publish().unwrap();
         let mut names: Vec<_> = std::fs::read_dir(&out)
             .unwrap()

@@ -1,16 +1,17 @@
 //! `post_run`: a whole run against a reference set, written to `post/`
 //! (contract 4 of ARCHITECTURE.md).
 
+use crate::metrics::{Metrics, ShiftPoint, TimeMetrics};
 use crate::output;
 use crate::overlap::{DEFAULT_PROFILE_OFFSET, error_band, offset_profile};
 use crate::read::{RunSource, SourceOptions};
 use crate::stages::{SnapshotPost, SurfaceParams, process_snapshot};
 use crate::{
-    Floor, FloorSampling, GridSpec, OverlapError, PostError, Snapshot, eta, free_surface_profile,
+    FloorSampling, GridSpec, OverlapError, PostError, Snapshot, eta, free_surface_profile,
     overlap_error, reference_floor, streamlines,
 };
 use rayon::prelude::*;
-use serde::{Deserialize, Serialize};
+
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};
 use wetbed_reference::{Profile, ReferenceSet};
@@ -132,102 +133,6 @@ impl Default for PostOptions {
             gauges: Vec::new(),
         }
     }
-}
-
-/// One profile time in `metrics.json`.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct TimeMetrics {
-    /// Experiment time, s.
-    pub t_exp: f64,
-    /// Simulation time compared, t_exp - shift, s.
-    pub t_sim: f64,
-    /// Time of the dump used for t_sim (within the time tolerance), s;
-    /// `None` when the state was interpolated (and in older files).
-    #[serde(default)]
-    pub t_dump: Option<f64>,
-    /// Overlap error, a fraction.
-    pub error: f64,
-    /// Grid nodes with experimental water (in the profile's x window).
-    pub exp_nodes: usize,
-    /// Grid nodes where exactly one side has water.
-    pub mismatch_nodes: usize,
-    /// True when no dump was at t_sim and the particles were interpolated
-    /// linearly in time between the two nearest dumps.
-    pub interpolated: bool,
-    /// Bore front of the simulation (from eta(x)), m; `None` when eta never
-    /// exceeds depth + threshold or the front has left the grid window.
-    pub front_sim: Option<f64>,
-    /// Bore front of the experiment, m.
-    pub front_exp: Option<f64>,
-    /// Overlap error against the profile moved down by the profile offset;
-    /// `None` when the lowered profile has no water in the window.
-    #[serde(default)]
-    pub error_down: Option<f64>,
-    /// Overlap error against the profile moved up by the profile offset.
-    #[serde(default)]
-    pub error_up: Option<f64>,
-}
-
-/// One point of the `--shift auto` scan.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct ShiftPoint {
-    /// Shift, s.
-    pub shift: f64,
-    /// Mean error at that shift.
-    pub mean_error: f64,
-}
-
-/// `post/metrics.json` (contract 4).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct Metrics {
-    /// Mean of the per-time errors, a fraction.
-    pub mean_error: f64,
-    /// One entry per reference time, in the reference's order.
-    pub per_time: Vec<TimeMetrics>,
-    /// Shift used, s.
-    pub shift: f64,
-    /// Grid spacing, m (the error depends on it).
-    pub grid_spacing: f64,
-    /// Reference set name.
-    pub reference: String,
-    /// ARC radius, m.
-    pub arc_radius: f64,
-    /// Dummy spacing, m.
-    pub dummy_spacing: f64,
-    /// Particle spacing d0 used for the defaults, m.
-    pub d0: f64,
-    /// Version of wetbed that post-processed.
-    pub wetbed_version: String,
-    /// Grid window `[x0, x1, y0, y1]`, m.
-    pub window: [f64; 4],
-    /// Error versus shift, with `--shift auto`.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub shift_scan: Option<Vec<ShiftPoint>>,
-    /// Vertical offset of the profile behind the error band, m.
-    #[serde(default)]
-    pub profile_offset: f64,
-    /// Mean error against the profile moved down by `profile_offset`.
-    #[serde(default)]
-    pub mean_error_down: Option<f64>,
-    /// Mean error against the profile moved up by `profile_offset`.
-    #[serde(default)]
-    pub mean_error_up: Option<f64>,
-    /// Lower end of the error band: the smallest of `mean_error`,
-    /// `mean_error_down` and `mean_error_up`.
-    #[serde(default)]
-    pub mean_error_low: Option<f64>,
-    /// Upper end of the error band: the largest of the three.
-    #[serde(default)]
-    pub mean_error_high: Option<f64>,
-    /// Distance of the dummies from their surface particle, m: where the
-    /// surface stands (absent in files written before it).
-    #[serde(default)]
-    pub surface_radius: Option<f64>,
-    /// The metric's floor at this d0, ARC radius and grid: the reference's
-    /// own water sampled as particles and scored against itself (absent in
-    /// files written before it).
-    #[serde(default)]
-    pub floor: Option<Floor>,
 }
 
 /// The state of a run at an asked time.
@@ -384,7 +289,10 @@ pub fn post_run(
         (best.shift, Some(scan))
     };
 
-    let out_dir = opts.out.clone().unwrap_or_else(|| run_dir.join("post"));
+    let out_dir = opts
+        .out
+        .clone()
+        .unwrap_or_else(|| wetbed_io::layout::post_dir(run_dir));
     // Everything is written into a staging directory first and published
     // only when every time succeeded: a post that fails half way (a dump
     // missing for one time, a corrupt file) leaves `out_dir` as it was.
@@ -432,11 +340,12 @@ pub fn post_run(
         mean_error_high: band.map(|b| b.1),
         surface_radius: Some(params.surface_radius),
         floor: Some(floor),
+        pressure_noise_pa: crate::noise::probe_noise(&source.dir)?,
     };
     if let Some(scan) = &metrics.shift_scan {
         output::write_shift_scan(&stage_dir.join("shift_scan.csv"), scan)?;
     }
-    output::write_json(&stage_dir.join("metrics.json"), &metrics)?;
+    output::write_json(&wetbed_io::layout::metrics_json(stage_dir), &metrics)?;
     staging.publish()?;
     Ok(metrics)
 }

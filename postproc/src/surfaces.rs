@@ -386,7 +386,10 @@ pub fn post_surfaces(
     let source = RunSource::open(run_dir, &opts.source)?;
     let plan = plan(&source, opts, SurfaceTimes::EveryDump)?;
     check_gauges(&opts.gauges, &plan.spec)?;
-    let out_dir = opts.out.clone().unwrap_or_else(|| run_dir.join("post"));
+    let out_dir = opts
+        .out
+        .clone()
+        .unwrap_or_else(|| wetbed_io::layout::post_dir(run_dir));
     let staging = output::Staging::new(&out_dir)?;
     let stage_dir = staging.path();
     let total = plan.times.len();
@@ -436,7 +439,7 @@ pub fn post_surfaces(
         surface_radius: surfaces.params.surface_radius,
         wetbed_version: env!("CARGO_PKG_VERSION").to_string(),
     };
-    output::write_json(&stage_dir.join("metrics.json"), &metrics)?;
+    output::write_json(&wetbed_io::layout::metrics_json(stage_dir), &metrics)?;
     staging.publish()?;
     Ok(SurfacePost {
         metrics,

@@ -51,13 +51,13 @@ pub use profile::{Profile, ProfileSource, ReferenceSet};
 pub use stoker::Stoker;
 
 /// Tank (reservoir) water depth H of SPHERIC Test 5, m.
-pub const TANK_DEPTH: f64 = 0.15;
+pub use wetbed_io::dam_break::TANK_DEPTH;
 
 /// Gate (dam) position x0, m from the upstream tank wall.
-pub const X_GATE: f64 = 0.38;
+pub use wetbed_io::dam_break::TANK_LENGTH as X_GATE;
 
-/// Gravity, m/s^2 (SPEC section 1).
-pub const G: f64 = 9.81;
+/// Gravity, m/s^2.
+pub use wetbed_io::dam_break::GRAVITY as G;
 
 /// Name of the analytic reference set; `stoker:T1,T2,...` picks the times.
 pub const STOKER: &str = "stoker";

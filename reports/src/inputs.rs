@@ -5,6 +5,8 @@
 
 use std::fs;
 use std::path::{Path, PathBuf};
+use wetbed_io::probe_csv::ProbeSeries;
+use wetbed_io::run_json::RunManifest;
 
 use polars::prelude::*;
 use serde::Deserialize;
@@ -56,24 +58,13 @@ pub struct CaseMetrics {
     pub window: Option<[f64; 4]>,
 }
 
-/// The parts of `run.json` the report uses.
-#[derive(Debug, Clone, Default, Deserialize)]
-#[serde(default)]
-pub struct RunInfo {
-    /// The full case (every `CaseConfig` field).
-    pub case: serde_json::Map<String, serde_json::Value>,
-    /// Particle spacing, m.
-    pub d0: Option<f64>,
-    /// Initial smoothing length, m.
-    pub h0: Option<f64>,
-    /// `running`, `finished` or `failed`.
-    pub status: Option<String>,
-}
-
-impl RunInfo {
-    /// The channel depth of the case, m.
-    pub fn depth(&self) -> Option<f64> {
-        self.case.get("depth").and_then(serde_json::Value::as_f64)
+/// The run manifest of `case_dir`; `Ok(None)` when it has none (an
+/// imported run).
+pub fn read_run(case_dir: &Path) -> Result<Option<RunManifest>, ReportError> {
+    match RunManifest::read(case_dir) {
+        Ok(run) => Ok(Some(run)),
+        Err(e) if e.is_not_found() => Ok(None),
+        Err(e) => Err(ReportError::content(e.path(), e.message())),
     }
 }
 
@@ -231,25 +222,18 @@ pub fn read_streamlines(post_dir: &Path, k: usize) -> Result<Option<Polylines>, 
     read_polylines(&post_file(post_dir, "streamlines", k, "csv"), "y")
 }
 
-/// File name of the solver's pressure probe in a run directory
-/// (`time_s,pressure_pa`, contract 2).
-pub const PROBE_FILE: &str = "probe.csv";
-
 /// A sampled signal: times (s) and values.
 pub type Signal = (Vec<f64>, Vec<f64>);
 
-/// The pressure probe of the run in `case_dir` (`probe.csv`): times (s)
-/// and pressures (Pa, NaN where no fluid reached the probe); `Ok(None)`
-/// when the run wrote no probe.
+/// The pressure probe of the run in `case_dir`: times (s) and pressures
+/// (Pa, NaN where no fluid reached the probe); `Ok(None)` when the run
+/// wrote no probe.
 pub fn read_probe(case_dir: &Path) -> Result<Option<Signal>, ReportError> {
-    let path = case_dir.join(PROBE_FILE);
-    let Some(frame) = read_table(&path)? else {
-        return Ok(None);
-    };
-    Ok(Some((
-        numbers(&frame, "time_s", &path)?,
-        numbers(&frame, "pressure_pa", &path)?,
-    )))
+    match ProbeSeries::read(&wetbed_io::layout::probe_csv(case_dir)) {
+        Ok(series) => Ok(Some((series.times, series.pressures))),
+        Err(e) if e.is_not_found() => Ok(None),
+        Err(e) => Err(ReportError::content(e.path(), e.message())),
+    }
 }
 
 /// The |v| grid of reference time `k` (`grid_kk.parquet`): nodes one row
@@ -290,6 +274,7 @@ pub fn read_grid(post_dir: &Path, k: usize) -> Result<Option<Grid>, ReportError>
 #[cfg(test)]
 mod tests {
     use super::*;
+    use wetbed_io::layout;
 
     #[test]
     fn a_long_step_starts_a_new_piece() {
@@ -341,7 +326,7 @@ mod tests {
     #[test]
     fn malformed_json_reports_line_and_column() {
         let dir = tempfile::tempdir().unwrap();
-        let path = dir.path().join("metrics.json");
+        let path = layout::metrics_json(dir.path());
         fs::write(&path, "{\n  \"mean_error\": oops\n}").unwrap();
         let err = read_json::<CaseMetrics>(&path).unwrap_err().to_string();
         assert!(err.contains("metrics.json: line 2"), "{err}");

@@ -1,8 +1,8 @@
-//! Pressure noise at the probe: the cases grouped by what the paper and
-//! issue 6 say should change it (the speed of sound, density diffusion and
+//! Pressure noise at the probe: the cases grouped by what the paper
+//! says should change it (the speed of sound, density diffusion and
 //! the Shepard filter), with the noise measure of each case (the study
 //! table's `pressure_noise_pa`: the standard deviation of the high-pass
-//! part of `probe.csv`, computed by the solver's measure).
+//! part of the probe series, computed by post-processing into the metrics).
 
 use serde::Serialize;
 

@@ -8,7 +8,10 @@ use serde_json::Value;
 use wetbed_reference::ReferenceSet;
 
 use crate::ReportError;
-use crate::inputs::{CaseMetrics, RunInfo, read_json};
+use wetbed_io::layout;
+use wetbed_io::run_json::RunManifest;
+
+use crate::inputs::{CaseMetrics, read_json, read_run};
 use crate::table::{StudyRow, read_study_table};
 
 /// The parameters that make up the paper's "EOS x viscosity pair" (Table 2).
@@ -26,7 +29,7 @@ pub struct Case {
     /// `post/metrics.json`, when present.
     pub metrics: Option<CaseMetrics>,
     /// `run.json`, when present.
-    pub run: Option<RunInfo>,
+    pub run: Option<RunManifest>,
 }
 
 impl Case {
@@ -180,20 +183,20 @@ pub(crate) fn varying_axes(cases: &[Case]) -> Vec<Axis> {
 }
 
 impl Study {
-    /// Reads the study table and every case's `run.json` and `metrics.json`,
+    /// Reads the study table and every case's run manifest and metrics,
     /// and resolves the reference named in the metrics.
     pub fn load(dir: &Path) -> Result<Self, ReportError> {
         let rows = read_study_table(dir)?;
         let mut warnings = Vec::new();
         let mut cases = Vec::with_capacity(rows.len());
         for row in rows {
-            let case_dir = dir.join("cases").join(&row.case_id);
-            let metrics = read_json::<CaseMetrics>(&case_dir.join("post").join("metrics.json"));
-            let run = read_json::<RunInfo>(&case_dir.join("run.json"));
+            let case_dir = layout::case_dir(dir, &row.case_id);
+            let post_dir = layout::post_dir(&case_dir);
+            let metrics = read_json::<CaseMetrics>(&layout::metrics_json(&post_dir));
             let metrics = usable(metrics, &mut warnings);
-            let run = usable(run, &mut warnings);
+            let run = usable(read_run(&case_dir), &mut warnings);
             cases.push(Case {
-                post_dir: case_dir.join("post"),
+                post_dir,
                 row,
                 metrics,
                 run,
@@ -210,7 +213,7 @@ impl Study {
         pairs.sort();
         let depth = cases
             .iter()
-            .find_map(|c| c.run.as_ref().and_then(RunInfo::depth))
+            .find_map(|c| c.run.as_ref().and_then(RunManifest::depth))
             .or_else(|| {
                 cases
                     .iter()

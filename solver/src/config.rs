@@ -41,7 +41,7 @@ pub enum SmoothingMode {
 pub enum WallKind {
     /// Penalty node-to-surface contact on rigid segments (the paper's).
     Penalty,
-    /// Dynamic boundary particles (Crespo et al. 2007), issue 6.
+    /// Dynamic boundary particles (Crespo et al. 2007).
     Dbc,
 }
 
@@ -260,6 +260,22 @@ impl<'de> Deserialize<'de> for CaseConfig {
     }
 }
 
+impl CaseConfig {
+    /// This case with the keys of `keys` laid over it, as a case file's
+    /// keys are laid over the defaults: a `preset` among them first, then
+    /// every other key. The command line's flags come this way, through
+    /// the same key table as a case file, so a flag and its key never
+    /// differ. An unknown key or a value of the wrong type is an error
+    /// naming it.
+    pub fn with_keys(mut self, keys: serde_json::Value) -> Result<CaseConfig, String> {
+        let given = GivenKeys::deserialize(keys).map_err(|e| e.to_string())?;
+        if let Some(Some(preset)) = given.preset {
+            preset.apply(&mut self);
+        }
+        Ok(given.over(self))
+    }
+}
+
 /// The part of a run.json a case is taken from: only its `case` key.
 #[derive(Deserialize)]
 struct RunJsonCase {
@@ -294,6 +310,16 @@ impl CaseConfig {
             message,
         })?;
         Ok(case)
+    }
+
+    /// The case as far as its results go: the same case with checkpoints
+    /// off (writing a checkpoint changes nothing a run computes, so a
+    /// finished run is the same run whatever its checkpoint interval).
+    pub fn identity(&self) -> CaseConfig {
+        CaseConfig {
+            checkpoint_every: 0.0,
+            ..self.clone()
+        }
     }
 
     /// Particle spacing d0, m: `dp` when set, else depth / res.
@@ -404,45 +430,17 @@ impl CaseConfig {
 fn describe_toml_error(text: &str, err: &toml::de::Error) -> String {
     match err.span() {
         Some(span) => {
-            let (line, column) = line_column(text, span.start);
+            let (line, column) = wetbed_io::line_column(text, span.start);
             format!("line {line}, column {column}: {}", err.message())
         }
         None => err.message().to_string(),
     }
 }
 
-/// 1-based line and column (in characters) of a byte offset. An offset
-/// inside a multi-byte character counts as that character, so no offset
-/// can make the slice panic.
-fn line_column(text: &str, offset: usize) -> (usize, usize) {
-    let mut end = offset.min(text.len());
-    while !text.is_char_boundary(end) {
-        end -= 1;
-    }
-    let before = &text[..end];
-    let line = before.matches('\n').count() + 1;
-    let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
-    (line, column)
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    /// `é` and `°` are two bytes each, so in `# température 20 °C` the
-    /// `°` starts at byte 18 but is character 18 (counted by hand: `# temp`
-    /// 6, `é` 1, `rature 20 ` 10); byte 19 is inside it.
-    #[test]
-    fn line_column_is_safe_inside_multi_byte_characters() {
-        let text = "# température 20 °C\nx = 1\n";
-        let degree = text.find('°').unwrap();
-        assert_eq!(degree, 18, "`# temp` 6 + `é` 2 + `rature 20 ` 10");
-        // Inside `°` counts as `°`: 17 characters before it on line 1.
-        assert_eq!(line_column(text, degree + 1), (1, 18));
-        let x = text.find('x').unwrap();
-        assert_eq!(line_column(text, x), (2, 1));
-        assert_eq!(line_column(text, text.len() + 5), (3, 1));
-    }
+    use wetbed_io::layout;
 
     #[test]
     fn toml_error_names_line_and_column() {
@@ -481,7 +479,7 @@ mod tests {
     #[test]
     fn run_json_case_key_is_read() {
         let dir = tempfile::tempdir().unwrap();
-        let path = dir.path().join("run.json");
+        let path = layout::run_json(dir.path());
         let case = CaseConfig {
             depth: 0.038,
             eos: EosKind::Morris,
@@ -498,7 +496,7 @@ mod tests {
     #[test]
     fn keys_added_later_default_when_absent() {
         let dir = tempfile::tempdir().unwrap();
-        let path = dir.path().join("run.json");
+        let path = layout::run_json(dir.path());
         let mut old = serde_json::to_value(CaseConfig::default()).unwrap();
         let keys = old.as_object_mut().unwrap();
         keys.remove("q_convention");
@@ -539,7 +537,7 @@ mod tests {
     #[test]
     fn run_json_error_has_line_and_column() {
         let dir = tempfile::tempdir().unwrap();
-        let path = dir.path().join("run.json");
+        let path = layout::run_json(dir.path());
         std::fs::write(&path, "{\n  \"case\": {\n    \"res\": -4\n  }\n}\n").unwrap();
         let err = CaseConfig::from_path(&path).unwrap_err().to_string();
         assert!(err.contains("line 3"), "{err}");

@@ -3,14 +3,14 @@
 /// Reference density of water rho0, kg/m^3.
 pub const RHO0: f64 = 1000.0;
 /// Gravitational acceleration g, m/s^2 (acting in -y).
-pub const GRAVITY: f64 = 9.81;
+pub use wetbed_io::dam_break::GRAVITY;
 /// Number of space dimensions.
 pub const DIM: usize = 2;
 
-/// Tank length L_TL, m: the gate stands at x = TANK_LENGTH.
-pub const TANK_LENGTH: f64 = 0.38;
 /// Tank water depth L_TD = H, m.
-pub const TANK_DEPTH: f64 = 0.15;
+pub use wetbed_io::dam_break::TANK_DEPTH;
+/// Tank length L_TL, m: the gate stands at x = TANK_LENGTH.
+pub use wetbed_io::dam_break::TANK_LENGTH;
 /// Channel length L_CL behind the gate, m (shortened from the experiment's 9.55 m).
 pub const CHANNEL_LENGTH: f64 = 1.62;
 /// Domain length, m: the end wall stands at x = DOMAIN_LENGTH.

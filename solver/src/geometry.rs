@@ -1,8 +1,6 @@
 //! The case geometry (SPEC section 1): water blocks filled with a square
 //! lattice, fixed wall lines and the gate.
 
-use serde::{Deserialize, Serialize};
-
 use crate::config::CaseConfig;
 use crate::constants::{DOMAIN_LENGTH, DOMAIN_TOP, GATE_SPEED, TANK_LENGTH, WALL_HEIGHT};
 
@@ -19,40 +17,7 @@ pub struct WaterBlock {
     pub y1: f64,
 }
 
-/// A straight fixed wall from `a` to `b` (run.json's `walls` entries).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct WallLine {
-    /// Name: bed, left, end, ...
-    pub name: String,
-    /// First end point, m.
-    pub a: [f64; 2],
-    /// Second end point, m.
-    pub b: [f64; 2],
-}
-
-/// The gate: a thin vertical wall at `x` whose lower edge rises at `speed`
-/// (run.json's `gate`). Its upper edge stays at `y_top` (the plate slides up
-/// through the lid); the gate is gone once its lower edge passes `y_top`.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct Gate {
-    /// Position of the plate, m.
-    pub x: f64,
-    /// Plate thickness, m (0: both faces at `x`).
-    pub thickness: f64,
-    /// Lifting speed, m/s.
-    pub speed: f64,
-    /// Lower edge at t = 0, m.
-    pub y_bottom_at_t0: f64,
-    /// Upper edge, m.
-    pub y_top: f64,
-}
-
-impl Gate {
-    /// Height of the lower edge at time t, m.
-    pub fn bottom(&self, t: f64) -> f64 {
-        self.y_bottom_at_t0 + self.speed * t
-    }
-}
+pub use wetbed_io::run_json::{Gate, WallLine};
 
 /// Everything the solver needs to know about the domain.
 #[derive(Debug, Clone, PartialEq)]

@@ -39,6 +39,7 @@ pub mod output;
 pub mod particles;
 pub mod probe;
 pub mod rates;
+pub mod resume;
 pub mod run;
 pub mod shepard;
 pub mod simulation;

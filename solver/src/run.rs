@@ -8,13 +8,14 @@ use crate::error::SolverError;
 use crate::geometry::Geometry;
 use crate::output::dump::write_parquet;
 use crate::output::manifest::{
-    DumpEntry, FORMAT_VERSION, ParticleCounts, ProbeEntry, RunManifest, RunStatus,
+    DumpEntry, FORMAT_VERSION, ParticleCounts, ProbeEntry, RunManifest, RunStatus, write_manifest,
 };
 use crate::output::vtk::write_vtp;
 use crate::output::{Snapshot, TEMPORARY_PREFIX};
 use crate::particles::kind;
-use crate::probe::{PROBE_FILE, Probe, probe_point};
+use crate::probe::{Probe, probe_point};
 use crate::simulation::Simulation;
+use wetbed_io::run_json::dump_file;
 
 /// Where a run is, for a progress display.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -125,7 +126,7 @@ fn drive(
     out_dir: &Path,
     progress: &mut dyn ProgressSink,
 ) -> Result<RunSummary, SolverError> {
-    let dump_dir = out_dir.join("dumps");
+    let dump_dir = out_dir.join(wetbed_io::layout::DUMPS_DIR);
     std::fs::create_dir_all(&dump_dir).map_err(|e| SolverError::output(&dump_dir, e))?;
     for dir in [out_dir, &dump_dir] {
         remove_temporaries(dir)?;
@@ -133,7 +134,7 @@ fn drive(
     let times = dump_times(case);
     let mut manifest = new_manifest(case, &sim);
     manifest.dumps = (0..dumps_written)
-        .map(|index| dump_entry(index, times[index]))
+        .map(|index| DumpEntry::numbered(index, times[index]))
         .collect();
     manifest.steps = sim.steps();
     manifest.wall_time_s = wall_before;
@@ -181,25 +182,25 @@ fn drive(
             manifest.failure = Some(err.to_string());
             manifest.steps = sim.steps();
             manifest.wall_time_s = wall();
-            manifest.write(out_dir)?;
+            write_manifest(&manifest, out_dir)?;
             return Err(err);
         }
-        let entry = dump_entry(index, sim.time());
+        let entry = DumpEntry::numbered(index, sim.time());
         let snapshot = Snapshot::of(&sim);
         write_parquet(&out_dir.join(&entry.file), &snapshot)?;
         if case.vtk {
-            write_vtp(&out_dir.join(format!("dumps/{index:05}.vtp")), &snapshot)?;
+            write_vtp(&out_dir.join(dump_file(index, "vtp")), &snapshot)?;
         }
         write_probe(probe.as_ref(), out_dir)?;
         manifest.dumps.push(entry);
         manifest.steps = sim.steps();
         manifest.wall_time_s = wall();
-        manifest.write(out_dir)?;
+        write_manifest(&manifest, out_dir)?;
         report(&sim, progress);
     }
     manifest.status = RunStatus::Finished;
     manifest.wall_time_s = wall();
-    manifest.write(out_dir)?;
+    write_manifest(&manifest, out_dir)?;
     checkpoints.remove()?;
     Ok(RunSummary {
         particles: manifest.particles,
@@ -235,8 +236,8 @@ fn new_manifest(case: &CaseConfig, sim: &Simulation) -> RunManifest {
         format_version: FORMAT_VERSION,
         wetbed_version: env!("CARGO_PKG_VERSION").to_string(),
         case: case.clone(),
-        d0: sim.d0(),
-        h0: sim.h0(),
+        d0: Some(sim.d0()),
+        h0: Some(sim.h0()),
         particles: ParticleCounts {
             fluid: p.count(kind::FLUID),
             wall: p.count(kind::WALL),
@@ -252,7 +253,7 @@ fn new_manifest(case: &CaseConfig, sim: &Simulation) -> RunManifest {
         probe: (case.probe_every > 0.0).then(|| {
             let [x, y] = probe_point(case);
             ProbeEntry {
-                file: PROBE_FILE.into(),
+                file: wetbed_io::layout::PROBE_CSV.into(),
                 x,
                 y,
                 every: case.probe_every,
@@ -274,7 +275,7 @@ fn start_probe(
         return Ok(None);
     }
     let mut probe = Probe::new(probe_point(case), case.probe_every);
-    let path = out_dir.join(PROBE_FILE);
+    let path = wetbed_io::layout::probe_csv(out_dir);
     if sim.time() > 0.0 && path.is_file() {
         probe.read_samples_until(&path, sim.time())?;
     }
@@ -284,16 +285,9 @@ fn start_probe(
 
 /// Writes the probe record (if any) to `out_dir/probe.csv`, atomically.
 fn write_probe(probe: Option<&Probe>, out_dir: &Path) -> Result<(), SolverError> {
-    probe.map_or(Ok(()), |p| p.write_csv(&out_dir.join(PROBE_FILE)))
-}
-
-/// The run.json entry of dump `index` at `time`.
-fn dump_entry(index: usize, time: f64) -> DumpEntry {
-    DumpEntry {
-        index,
-        time,
-        file: format!("dumps/{index:05}.parquet"),
-    }
+    probe.map_or(Ok(()), |p| {
+        p.write_csv(&wetbed_io::layout::probe_csv(out_dir))
+    })
 }
 
 /// When the next checkpoint is due, and where it goes.

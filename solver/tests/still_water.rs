@@ -1,7 +1,6 @@
 //! Still water: a 0.15 m column at rest in a closed box stays at rest,
 //! inside the box, with its mass and particle count unchanged and a
-//! hydrostatic load on the bed (SPEC "must show" 1; issue 6 for the DBC
-//! walls). One mechanism, [`still_water`], parameterised by the models
+//! hydrostatic load on the bed, with either wall model. One mechanism, [`still_water`], parameterised by the models
 //! (wall model, integrator, density diffusion, kernel, Shepard filter).
 
 use wetbed_solver::constants::{GRAVITY, RHO0};

@@ -5,7 +5,7 @@ use std::time::Instant;
 
 use clap::Args;
 
-use crate::study::{self, StudyRequest};
+use wetbed_study::{self as study, StudyRequest};
 
 /// Arguments of `wetbed demo`.
 #[derive(Args, Debug)]

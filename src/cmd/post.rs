@@ -5,6 +5,7 @@ use anyhow::Context;
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
 use std::path::{Path, PathBuf};
+use wetbed_io::layout;
 use wetbed_postproc::read::{FORMATS, SourceOptions, parse_number_list, parse_tank};
 use wetbed_postproc::{
     Gauges, Metrics, NO_REFERENCE, PostError, PostOptions, RunSurfaces, Shift, SurfacePost,
@@ -102,7 +103,6 @@ pub struct PostFlags {
     tank: Option<(f64, f64)>,
 }
 
-
 fn parse_shift(s: &str) -> Result<Shift, String> {
     if s == "auto" {
         return Ok(Shift::AUTO);
@@ -115,7 +115,8 @@ fn parse_shift(s: &str) -> Result<Shift, String> {
             step: v[2],
         });
     }
-    let v = parse_number_list(s, 1).map_err(|_| format!("expected seconds or `auto`, found {s:?}"))?;
+    let v =
+        parse_number_list(s, 1).map_err(|_| format!("expected seconds or `auto`, found {s:?}"))?;
     Ok(Shift::Fixed(v[0]))
 }
 
@@ -198,7 +199,7 @@ pub fn execute(args: PostArgs) -> anyhow::Result<()> {
         ..args.flags.options()?
     };
     for run in &args.runs {
-        let out = args.out.clone().unwrap_or_else(|| run.join("post"));
+        let out = args.out.clone().unwrap_or_else(|| layout::post_dir(run));
         let context = || format!("post-processing {}", run.display());
         if surfaces_only {
             let post = with_progress(run, |progress| post_surfaces(run, &opts, progress))
@@ -294,7 +295,7 @@ fn print_surfaces(run: &Path, out: &Path, post: &SurfacePost) {
         m.window[0],
         m.window[1],
         m.grid_spacing,
-        out.join("metrics.json").display()
+        layout::metrics_json(out).display()
     );
     println!(
         "  {}, {}{}",
@@ -319,7 +320,7 @@ fn print_metrics(run: &Path, out: &Path, metrics: &Metrics) {
         metrics.per_time.len(),
         metrics.shift,
         metrics.grid_spacing,
-        out.join("metrics.json").display()
+        layout::metrics_json(out).display()
     );
     if let Some(floor) = &metrics.floor {
         println!(

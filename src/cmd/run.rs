@@ -4,12 +4,13 @@ use std::path::{Path, PathBuf};
 
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
+use serde::Serialize;
 use wetbed_solver::{
     CaseConfig, DiffusionKind, EosKind, IntegratorKind, KernelKind, Preset, Progress, ProgressSink,
     QConvention, SmoothingMode, SolverError, WallKind,
 };
 
-use wetbed_solver::run::{CHECKPOINT_FILE, Checkpoint};
+use wetbed_solver::resume::ResumePlan;
 
 use crate::exit::{bad_input, blow_up};
 
@@ -32,88 +33,8 @@ pub struct RunArgs {
     /// Case file: TOML with the flag names as keys, or a run.json (its `case`).
     #[arg(long, value_name = "FILE")]
     case: Option<PathBuf>,
-    /// Channel water depth d, m.
-    #[arg(long)]
-    depth: Option<f64>,
-    /// Resolution N: particle spacing d0 = depth / N.
-    #[arg(long)]
-    res: Option<u32>,
-    /// Particle spacing d0, m (overrides --res).
-    #[arg(long)]
-    dp: Option<f64>,
-    /// Equation of state.
-    #[arg(long, value_enum)]
-    eos: Option<EosArg>,
-    /// First artificial-viscosity coefficient q1, Eq. (13): linear under
-    /// --q-convention eq13, quadratic under ls-dyna.
-    #[arg(long)]
-    q1: Option<f64>,
-    /// Second artificial-viscosity coefficient q2, Eq. (13): quadratic under
-    /// --q-convention eq13, linear under ls-dyna.
-    #[arg(long)]
-    q2: Option<f64>,
-    /// Which term of Eq. (13) q1 and q2 multiply: eq13 (as printed: q1 the
-    /// linear c term) or ls-dyna (LS-DYNA's Q1 quadratic, Q2 linear).
-    #[arg(long, value_name = "eq13|ls-dyna", value_parser = kebab::<QConvention>)]
-    q_convention: Option<QConvention>,
-    /// Water height in the tank at rest, m (0.15; 0.168 fits the paper's particle counts).
-    #[arg(long, value_name = "METRES")]
-    tank_fill: Option<f64>,
-    /// Smoothing length: static h0 = 1.2 d0, or dynamic by Eq. (17).
-    #[arg(long, value_enum)]
-    h: Option<SmoothingArg>,
-    /// Wall model.
-    #[arg(long, value_enum)]
-    walls: Option<WallArg>,
-    /// Wall segment length / d0 (penalty stiffness scales with it).
-    #[arg(long)]
-    wall_scale: Option<f64>,
-    /// Speed of sound c0, m/s (physical 1484; 10 sqrt(gH) = 12.1 is the usual reduced one).
-    #[arg(long)]
-    c0: Option<f64>,
-    /// Courant number of Eq. (16).
-    #[arg(long)]
-    cfl: Option<f64>,
-    /// Time integration.
-    #[arg(long, value_enum)]
-    integrator: Option<IntegratorArg>,
-    /// End time, s.
-    #[arg(long)]
-    t_end: Option<f64>,
-    /// Regular dump interval, s (0 = only t = 0, --at and t_end).
-    #[arg(long)]
-    dump_every: Option<f64>,
-    /// Extra dump times hit exactly, s, comma separated.
-    #[arg(long, value_delimiter = ',', value_name = "T1,T2,...")]
-    at: Option<Vec<f64>>,
-    /// Also write each dump as VTK PolyData (.vtp) for ParaView.
-    #[arg(long)]
-    vtk: bool,
-    /// A named configuration, applied after --case and before the other flags:
-    /// modern = Tait, c0 = 20 sqrt(gH), DBC walls, Fourtakas delta-SPH 0.1, leapfrog, CFL 0.2.
-    #[arg(long, value_name = "modern", value_parser = kebab::<Preset>)]
-    preset: Option<Preset>,
-    /// Smoothing kernel: cubic-spline (the paper's) or wendland-c2.
-    #[arg(long, value_name = "KERNEL", value_parser = kebab::<KernelKind>)]
-    kernel: Option<KernelKind>,
-    /// Density diffusion (delta-SPH) in the continuity equation: none, molteni or fourtakas.
-    #[arg(long, value_name = "MODEL", value_parser = kebab::<DiffusionKind>)]
-    density_diffusion: Option<DiffusionKind>,
-    /// The delta coefficient of --density-diffusion.
-    #[arg(long)]
-    delta: Option<f64>,
-    /// Shepard density filter every N steps (0 = off).
-    #[arg(long, value_name = "N")]
-    shepard: Option<u32>,
-    /// Pressure probe position, m (default x = 0.5, 1.5 d0 above the bed); writes RUN_DIR/probe.csv.
-    #[arg(long, value_name = "X,Y", value_parser = point)]
-    probe: Option<[f64; 2]>,
-    /// Probe sampling interval, s (0 = no probe).
-    #[arg(long, value_name = "SECONDS")]
-    probe_every: Option<f64>,
-    /// Write RUN_DIR/checkpoint every SECONDS of simulated time (0 = never), for --resume.
-    #[arg(long, value_name = "SECONDS")]
-    checkpoint_every: Option<f64>,
+    #[command(flatten)]
+    flags: CaseFlags,
     /// Continue the run in RUN_DIR from its checkpoint, bit for bit as if never stopped
     /// (the case comes from the checkpoint; without one the run starts again from its run.json).
     #[arg(long, value_name = "RUN_DIR", conflicts_with_all = ["case", "out"])]
@@ -126,34 +47,119 @@ pub struct RunArgs {
     quiet: bool,
 }
 
-/// `--eos` values.
-#[derive(Clone, Copy, clap::ValueEnum)]
-enum EosArg {
-    Gruneisen,
-    LinearPolynomial,
-    Morris,
-    Tait,
-}
-
-/// `--h` values.
-#[derive(Clone, Copy, clap::ValueEnum)]
-enum SmoothingArg {
-    Static,
-    Dynamic,
-}
-
-/// `--walls` values.
-#[derive(Clone, Copy, clap::ValueEnum)]
-enum WallArg {
-    Penalty,
-    Dbc,
-}
-
-/// `--integrator` values.
-#[derive(Clone, Copy, clap::ValueEnum)]
-enum IntegratorArg {
-    SymplecticEuler,
-    Leapfrog,
+/// The flags that set case keys: each is named as its key (with `-` for
+/// `_`) and laid over the case through the case's own key table
+/// ([`CaseConfig::with_keys`]), so a flag and a case-file key never differ.
+#[derive(Args, Serialize)]
+struct CaseFlags {
+    /// Channel water depth d, m.
+    #[arg(long)]
+    #[serde(skip_serializing_if = "Option::is_none")]
+    depth: Option<f64>,
+    /// Resolution N: particle spacing d0 = depth / N.
+    #[arg(long)]
+    #[serde(skip_serializing_if = "Option::is_none")]
+    res: Option<u32>,
+    /// Particle spacing d0, m (overrides --res).
+    #[arg(long)]
+    #[serde(skip_serializing_if = "Option::is_none")]
+    dp: Option<f64>,
+    /// Equation of state.
+    #[arg(long, value_name = "gruneisen|linear-polynomial|morris|tait", value_parser = kebab::<EosKind>)]
+    #[serde(skip_serializing_if = "Option::is_none")]
+    eos: Option<EosKind>,
+    /// First artificial-viscosity coefficient q1, Eq. (13): linear under
+    /// --q-convention eq13, quadratic under ls-dyna.
+    #[arg(long)]
+    #[serde(skip_serializing_if = "Option::is_none")]
+    q1: Option<f64>,
+    /// Second artificial-viscosity coefficient q2, Eq. (13): quadratic under
+    /// --q-convention eq13, linear under ls-dyna.
+    #[arg(long)]
+    #[serde(skip_serializing_if = "Option::is_none")]
+    q2: Option<f64>,
+    /// Which term of Eq. (13) q1 and q2 multiply: eq13 (as printed: q1 the
+    /// linear c term) or ls-dyna (LS-DYNA's Q1 quadratic, Q2 linear).
+    #[arg(long, value_name = "eq13|ls-dyna", value_parser = kebab::<QConvention>)]
+    #[serde(skip_serializing_if = "Option::is_none")]
+    q_convention: Option<QConvention>,
+    /// Water height in the tank at rest, m (0.15; 0.168 fits the paper's particle counts).
+    #[arg(long, value_name = "METRES")]
+    #[serde(skip_serializing_if = "Option::is_none")]
+    tank_fill: Option<f64>,
+    /// Smoothing length: static h0 = 1.2 d0, or dynamic by Eq. (17).
+    #[arg(long, value_name = "static|dynamic", value_parser = kebab::<SmoothingMode>)]
+    #[serde(skip_serializing_if = "Option::is_none")]
+    h: Option<SmoothingMode>,
+    /// Wall model.
+    #[arg(long, value_name = "penalty|dbc", value_parser = kebab::<WallKind>)]
+    #[serde(skip_serializing_if = "Option::is_none")]
+    walls: Option<WallKind>,
+    /// Wall segment length / d0 (penalty stiffness scales with it).
+    #[arg(long)]
+    #[serde(skip_serializing_if = "Option::is_none")]
+    wall_scale: Option<f64>,
+    /// Speed of sound c0, m/s (physical 1484; 10 sqrt(gH) = 12.1 is the usual reduced one).
+    #[arg(long)]
+    #[serde(skip_serializing_if = "Option::is_none")]
+    c0: Option<f64>,
+    /// Courant number of Eq. (16).
+    #[arg(long)]
+    #[serde(skip_serializing_if = "Option::is_none")]
+    cfl: Option<f64>,
+    /// Time integration.
+    #[arg(long, value_name = "symplectic-euler|leapfrog", value_parser = kebab::<IntegratorKind>)]
+    #[serde(skip_serializing_if = "Option::is_none")]
+    integrator: Option<IntegratorKind>,
+    /// End time, s.
+    #[arg(long)]
+    #[serde(skip_serializing_if = "Option::is_none")]
+    t_end: Option<f64>,
+    /// Regular dump interval, s (0 = only t = 0, --at and t_end).
+    #[arg(long)]
+    #[serde(skip_serializing_if = "Option::is_none")]
+    dump_every: Option<f64>,
+    /// Extra dump times hit exactly, s, comma separated.
+    #[arg(long, value_delimiter = ',', value_name = "T1,T2,...")]
+    #[serde(skip_serializing_if = "Option::is_none")]
+    at: Option<Vec<f64>>,
+    /// Also write each dump as VTK PolyData (.vtp) for ParaView.
+    #[arg(long)]
+    #[serde(skip_serializing_if = "std::ops::Not::not")]
+    vtk: bool,
+    /// A named configuration, applied after --case and before the other flags:
+    /// modern = Tait, c0 = 20 sqrt(gH), DBC walls, Fourtakas delta-SPH 0.1, leapfrog, CFL 0.2.
+    #[arg(long, value_name = "modern", value_parser = kebab::<Preset>)]
+    #[serde(skip_serializing_if = "Option::is_none")]
+    preset: Option<Preset>,
+    /// Smoothing kernel: cubic-spline (the paper's) or wendland-c2.
+    #[arg(long, value_name = "KERNEL", value_parser = kebab::<KernelKind>)]
+    #[serde(skip_serializing_if = "Option::is_none")]
+    kernel: Option<KernelKind>,
+    /// Density diffusion (delta-SPH) in the continuity equation: none, molteni or fourtakas.
+    #[arg(long, value_name = "MODEL", value_parser = kebab::<DiffusionKind>)]
+    #[serde(skip_serializing_if = "Option::is_none")]
+    density_diffusion: Option<DiffusionKind>,
+    /// The delta coefficient of --density-diffusion.
+    #[arg(long)]
+    #[serde(skip_serializing_if = "Option::is_none")]
+    delta: Option<f64>,
+    /// Shepard density filter every N steps (0 = off).
+    #[arg(long, value_name = "N")]
+    #[serde(skip_serializing_if = "Option::is_none")]
+    shepard: Option<u32>,
+    /// Pressure probe position, m (default x = 0.5, 1.5 d0 above the bed); writes RUN_DIR/probe.csv.
+    #[arg(long, value_name = "X,Y", value_parser = point)]
+    #[serde(skip_serializing_if = "Option::is_none")]
+    probe: Option<[f64; 2]>,
+    /// Probe sampling interval, s (0 = no probe).
+    #[arg(long, value_name = "SECONDS")]
+    #[serde(skip_serializing_if = "Option::is_none")]
+    probe_every: Option<f64>,
+    /// Write RUN_DIR/checkpoint every SECONDS of simulated time (0 = never), for --resume.
+    #[arg(long, value_name = "SECONDS")]
+    #[serde(skip_serializing_if = "Option::is_none")]
+    checkpoint_every: Option<f64>,
 }
 
 impl RunArgs {
@@ -167,68 +173,14 @@ impl RunArgs {
     }
 
     /// `case` with every flag given on top, range-checked.
-    fn with_flags(&self, mut case: CaseConfig) -> anyhow::Result<CaseConfig> {
-        fn set<T: Clone>(slot: &mut T, flag: &Option<T>) {
-            if let Some(v) = flag {
-                *slot = v.clone();
-            }
-        }
-        if let Some(preset) = self.preset {
-            preset.apply(&mut case);
-        }
-        set(&mut case.kernel, &self.kernel);
-        set(&mut case.density_diffusion, &self.density_diffusion);
-        set(&mut case.delta, &self.delta);
-        set(&mut case.shepard, &self.shepard);
-        if self.probe.is_some() {
-            case.probe = self.probe;
-        }
-        set(&mut case.probe_every, &self.probe_every);
-        set(&mut case.depth, &self.depth);
-        set(&mut case.res, &self.res);
-        if self.dp.is_some() {
-            case.dp = self.dp;
-        } else if self.res.is_some() {
+    fn with_flags(&self, case: CaseConfig) -> anyhow::Result<CaseConfig> {
+        let keys = serde_json::to_value(&self.flags).map_err(anyhow::Error::new)?;
+        let mut case = case
+            .with_keys(keys)
+            .map_err(|m| bad_input(format!("invalid case: {m}")))?;
+        if self.flags.res.is_some() && self.flags.dp.is_none() {
             // --res on the command line wins over a dp in the case file.
             case.dp = None;
-        }
-        set(&mut case.q1, &self.q1);
-        set(&mut case.q2, &self.q2);
-        set(&mut case.q_convention, &self.q_convention);
-        set(&mut case.tank_fill, &self.tank_fill);
-        set(&mut case.wall_scale, &self.wall_scale);
-        set(&mut case.c0, &self.c0);
-        set(&mut case.cfl, &self.cfl);
-        set(&mut case.t_end, &self.t_end);
-        set(&mut case.dump_every, &self.dump_every);
-        set(&mut case.at, &self.at);
-        set(&mut case.checkpoint_every, &self.checkpoint_every);
-        case.vtk |= self.vtk;
-        if let Some(e) = self.eos {
-            case.eos = match e {
-                EosArg::Gruneisen => EosKind::Gruneisen,
-                EosArg::LinearPolynomial => EosKind::LinearPolynomial,
-                EosArg::Morris => EosKind::Morris,
-                EosArg::Tait => EosKind::Tait,
-            };
-        }
-        if let Some(h) = self.h {
-            case.h = match h {
-                SmoothingArg::Static => SmoothingMode::Static,
-                SmoothingArg::Dynamic => SmoothingMode::Dynamic,
-            };
-        }
-        if let Some(w) = self.walls {
-            case.walls = match w {
-                WallArg::Penalty => WallKind::Penalty,
-                WallArg::Dbc => WallKind::Dbc,
-            };
-        }
-        if let Some(i) = self.integrator {
-            case.integrator = match i {
-                IntegratorArg::SymplecticEuler => IntegratorKind::SymplecticEuler,
-                IntegratorArg::Leapfrog => IntegratorKind::Leapfrog,
-            };
         }
         case.validate()
             .map_err(|m| bad_input(format!("invalid case: {m}")))?;
@@ -321,13 +273,13 @@ pub fn execute(args: RunArgs) -> anyhow::Result<()> {
                 summary.steps,
                 summary.wall_time_s,
                 summary.dumps.len(),
-                out.join("dumps").display()
+                out.join(wetbed_io::layout::DUMPS_DIR).display()
             );
             Ok(())
         }
         Err(err @ SolverError::BlowUp { .. }) => Err(blow_up(format!(
             "{err} (dumps so far kept; {} has status \"failed\")",
-            out.join("run.json").display()
+            wetbed_io::layout::run_json(&out).display()
         ))),
         Err(err @ (SolverError::Unsupported(_) | SolverError::Case { .. })) => Err(bad_input(err)),
         Err(err) => Err(anyhow::Error::new(err)),
@@ -340,34 +292,35 @@ pub fn execute(args: RunArgs) -> anyhow::Result<()> {
 /// that would change the case are refused (the result would not be the
 /// run's any more).
 fn resumed_case(args: &RunArgs, dir: &Path) -> anyhow::Result<Option<(CaseConfig, Start)>> {
-    let checkpoint = dir.join(CHECKPOINT_FILE);
-    let run_json = dir.join("run.json");
-    let (case, start, note) = if checkpoint.exists() {
-        let saved = Checkpoint::read(&checkpoint).map_err(bad_input)?;
-        let note = format!(
-            "resuming {} from its checkpoint at t = {} s ({} dumps written)",
-            dir.display(),
-            saved.time,
-            saved.dumps_written
-        );
-        (saved.case, Start::Resume, note)
-    } else if run_json.is_file() {
-        let case = CaseConfig::from_path(&run_json).map_err(bad_input)?;
-        if run_status(&run_json).as_deref() == Some("finished") {
+    let (case, start, note) = match ResumePlan::of(dir).map_err(bad_input)? {
+        ResumePlan::FromCheckpoint(saved) => {
+            let note = format!(
+                "resuming {} from its checkpoint at t = {} s ({} dumps written)",
+                dir.display(),
+                saved.time,
+                saved.dumps_written
+            );
+            (saved.case, Start::Resume, note)
+        }
+        ResumePlan::Finished(_) => {
             println!("{}: the run is finished; nothing to resume", dir.display());
             return Ok(None);
         }
-        let note = format!(
-            "{}: no checkpoint (yet); the run starts again from t = 0",
-            dir.display()
-        );
-        (case, Start::Fresh, note)
-    } else {
-        return Err(bad_input(format!(
-            "{}: no checkpoint and no run.json: nothing to resume (start runs with --checkpoint-every to make them resumable)",
-            dir.display()
-        )));
+        ResumePlan::Restart(case) => {
+            let note = format!(
+                "{}: no checkpoint (yet); the run starts again from t = 0",
+                dir.display()
+            );
+            (*case, Start::Fresh, note)
+        }
+        ResumePlan::Nothing => {
+            return Err(bad_input(format!(
+                "{}: no checkpoint and no run manifest: nothing to resume (start runs with --checkpoint-every to make them resumable)",
+                dir.display()
+            )));
+        }
     };
+    let run_json = wetbed_io::layout::run_json(dir);
     if args.with_flags(case.clone())? != case {
         return Err(bad_input(format!(
             "--resume continues the case of {} as it is: drop the flags that change it \
@@ -378,11 +331,4 @@ fn resumed_case(args: &RunArgs, dir: &Path) -> anyhow::Result<Option<(CaseConfig
     }
     eprintln!("{note}");
     Ok(Some((case, start)))
-}
-
-/// The `status` of a run.json, when it can be read.
-fn run_status(run_json: &Path) -> Option<String> {
-    let text = std::fs::read_to_string(run_json).ok()?;
-    let value: serde_json::Value = serde_json::from_str(&text).ok()?;
-    value.get("status")?.as_str().map(str::to_string)
 }

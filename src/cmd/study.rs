@@ -5,7 +5,7 @@ use std::path::PathBuf;
 use clap::Args;
 
 use crate::exit::bad_input;
-use crate::study::{self, StudyRequest};
+use wetbed_study::{self as study, StudyRequest};
 
 /// Arguments of `wetbed study`.
 #[derive(Args, Debug)]
@@ -53,6 +53,11 @@ pub struct StudyArgs {
     /// Grid spacing of the post-processing, m [default: post's].
     #[arg(long, value_name = "M")]
     pub grid: Option<f64>,
+    /// Cases estimated to take longer than this write checkpoints, so a
+    /// killed study goes on from them (`never`: only cases that ask for
+    /// them). The interval is not part of a case: changing it re-runs nothing.
+    #[arg(long, value_name = "SECONDS", value_parser = parse_checkpoint_after)]
+    pub checkpoint_after: Option<f64>,
     /// Run again the cases that failed in an earlier run.
     #[arg(long)]
     pub retry_failed: bool,
@@ -77,20 +82,19 @@ pub struct StudyArgs {
 /// Runs `wetbed study`.
 pub fn execute(args: StudyArgs) -> anyhow::Result<()> {
     if args.list {
-        print!("{}", study::list_matrices()?);
+        print!("{}", study::list_matrices());
         return Ok(());
     }
     if let Some(runs) = &args.import {
         let out = args
             .out
             .ok_or_else(|| bad_input("wetbed study --import: --out STUDY_DIR is needed"))?;
-        let post = study::engine::PostSettings {
-            reference: args
-                .reference
+        let post = study::engine::PostSettings::new(
+            args.reference
                 .unwrap_or_else(|| wetbed_reference::SPHERIC_D38.to_string()),
-            shift: args.shift.unwrap_or(study::engine::DEFAULT_SHIFT),
-            grid: args.grid,
-        };
+            args.shift.unwrap_or(study::engine::DEFAULT_SHIFT),
+            args.grid,
+        );
         let done = study::run_import(&out, runs, post, args.jobs, args.retry_failed)?;
         return print_done(&done, args.json);
     }
@@ -101,6 +105,7 @@ pub fn execute(args: StudyArgs) -> anyhow::Result<()> {
         reference: args.reference,
         shift: args.shift,
         grid: args.grid,
+        checkpoint_after: args.checkpoint_after,
     };
     let selection = study::select(&request)?;
     if args.dry_run {
@@ -130,4 +135,15 @@ fn print_done(done: &study::StudyDone, json: bool) -> anyhow::Result<()> {
         print!("{}", done.describe());
     }
     Ok(())
+}
+
+/// `--checkpoint-after`: seconds >= 0, or `never`.
+fn parse_checkpoint_after(text: &str) -> Result<f64, String> {
+    if text == "never" {
+        return Ok(f64::INFINITY);
+    }
+    text.parse::<f64>()
+        .ok()
+        .filter(|s| *s >= 0.0 && s.is_finite())
+        .ok_or_else(|| format!("expected seconds >= 0 or `never`, found {text:?}"))
 }

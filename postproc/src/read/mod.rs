@@ -10,7 +10,6 @@ mod bi4;
 mod columns;
 mod named;
 mod parquet;
-mod run_json;
 mod table;
 mod vtk;
 
@@ -21,13 +20,14 @@ pub use bi4::{
 pub use columns::{ColumnMap, Preset};
 pub use named::{FORMATS, parse_number_list, parse_tank};
 pub use parquet::read_wetbed_dump;
-pub use run_json::{GateJson, RunJson, WallJson, read_run_json};
 pub use table::{read_csv_dump, read_dualsphysics_csv};
 pub use vtk::read_vtk_dump;
+pub use wetbed_io::run_json::Gate;
 
 use crate::{PostError, Segment, Snapshot, Walls};
 use std::io::BufRead;
 use std::path::{Path, PathBuf};
+use wetbed_io::run_json::RunManifest;
 
 /// The longest line the text readers accept, bytes. A dump row or header
 /// is well under 1 kB; a longer line (a binary file, a 2 GB header) is
@@ -162,7 +162,7 @@ pub struct RunSource {
     /// Fixed walls.
     pub walls: Walls,
     /// The gate, when the run has one.
-    pub gate: Option<GateJson>,
+    pub gate: Option<Gate>,
     format: DumpFormat,
     /// The case header of a DualSPHysics bi4 folder.
     bi4_case: Option<Bi4Case>,
@@ -219,7 +219,7 @@ impl RunSource {
     }
 
     fn open_wetbed(dir: &Path) -> Result<Self, PostError> {
-        let run = read_run_json(&dir.join("run.json"))?;
+        let run: RunManifest = RunManifest::read(dir).map_err(PostError::from)?;
         let dumps = run
             .dumps
             .iter()

@@ -82,7 +82,11 @@ mod tests {
         assert_eq!(parse_tank("0, 2"), Ok((0.0, 2.0)));
         assert!(parse_tank("0").is_err());
         assert!(parse_tank("0,nan").is_err());
-        assert!(parse_tank("0,x").unwrap_err().contains("\"x\" is not a number"));
+        assert!(
+            parse_tank("0,x")
+                .unwrap_err()
+                .contains("\"x\" is not a number")
+        );
     }
 
     #[test]

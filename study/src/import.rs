@@ -22,6 +22,7 @@
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
+use wetbed_io::layout;
 
 use indicatif::ProgressBar;
 use serde::Serialize;
@@ -30,8 +31,8 @@ use serde_json::{Value, json};
 use super::engine::PostSettings;
 use super::matrix::{Case, Params, folder_name_problem};
 use super::runner::Engine;
+use crate::error::StudyError;
 use wetbed_postproc::read::{FORMATS, SourceOptions, parse_tank};
-use crate::exit::bad_input;
 
 /// File name of an imported case's record of its source.
 pub const IMPORT_FILE: &str = "import.json";
@@ -135,12 +136,12 @@ fn check_column_kinds(runs: &[ImportedRun]) -> Result<(), String> {
 
 /// Reads RUNS.csv; every problem is bad input naming the file, the line
 /// and the column.
-pub fn read_runs(path: &Path) -> anyhow::Result<Vec<ImportedRun>> {
-    let text =
-        std::fs::read_to_string(path).map_err(|e| bad_input(format!("{}: {e}", path.display())))?;
+pub fn read_runs(path: &Path) -> crate::Result<Vec<ImportedRun>> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| StudyError::input(format!("{}: {e}", path.display())))?;
     let base = path.parent().unwrap_or(Path::new("."));
     let fail = |line: usize, message: String| {
-        bad_input(format!("{}: line {line}: {message}", path.display()))
+        StudyError::input(format!("{}: line {line}: {message}", path.display()))
     };
     let mut lines = text
         .lines()
@@ -148,7 +149,7 @@ pub fn read_runs(path: &Path) -> anyhow::Result<Vec<ImportedRun>> {
         .map(|(k, l)| (k + 1, l))
         .filter(|(_, l)| !l.trim().is_empty() && !l.trim_start().starts_with('#'));
     let Some((header_line, header)) = lines.next() else {
-        return Err(bad_input(format!(
+        return Err(StudyError::input(format!(
             "{}: empty file: expected a header naming the columns (folder, format, ...)",
             path.display()
         )));
@@ -212,12 +213,12 @@ pub fn read_runs(path: &Path) -> anyhow::Result<Vec<ImportedRun>> {
         runs.push(ImportedRun { line, ..run });
     }
     if runs.is_empty() {
-        return Err(bad_input(format!(
+        return Err(StudyError::input(format!(
             "{}: no runs: expected one row per run after the header",
             path.display()
         )));
     }
-    check_column_kinds(&runs).map_err(|e| bad_input(format!("{}: {e}", path.display())))?;
+    check_column_kinds(&runs).map_err(|e| StudyError::input(format!("{}: {e}", path.display())))?;
     Ok(runs)
 }
 
@@ -367,7 +368,7 @@ impl Engine for ImportEngine {
             reference: self.post.reference.clone(),
             shift: wetbed_postproc::Shift::Fixed(self.post.shift),
             grid: self.post.grid.unwrap_or(defaults.grid),
-            out: Some(dir.join("post")),
+            out: Some(layout::post_dir(dir)),
             source,
             ..defaults
         };

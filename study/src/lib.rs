@@ -8,12 +8,13 @@
 //! [`runner::Engine`]. No physics and no geometry here: the solver and the
 //! post-processor do the work.
 
+pub mod checkpoints;
 pub mod disk;
 pub mod engine;
+pub mod error;
 pub mod estimate;
 pub mod import;
 pub mod matrix;
-pub mod probe;
 pub mod runner;
 pub mod select;
 pub mod store;
@@ -22,11 +23,11 @@ pub mod table;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
-use anyhow::Context as _;
 use serde::Serialize;
 use serde_json::{Value, json};
 
-use crate::exit::bad_input;
+pub use crate::error::{Result, StudyError};
+use checkpoints::CheckpointPolicy;
 use engine::{PostSettings, WetbedEngine, check_case};
 use matrix::{Case, Matrix};
 use runner::{CaseOutcome, Parallelism, Summary};
@@ -48,6 +49,9 @@ pub struct StudyRequest {
     pub shift: Option<f64>,
     /// `--grid`.
     pub grid: Option<f64>,
+    /// `--checkpoint-after`: cases estimated to take longer than this many
+    /// seconds write checkpoints (`None`: the default, two minutes).
+    pub checkpoint_after: Option<f64>,
 }
 
 /// The cases a study runs and the options they are post-processed with.
@@ -63,75 +67,75 @@ pub struct Selection {
     pub cases: Vec<Case>,
     /// The post-processing options.
     pub post: PostSettings,
+    /// Which cases write checkpoints.
+    pub checkpoints: CheckpointPolicy,
 }
 
 /// Expands, checks and narrows the matrix of a request. Every problem with
 /// the user's input is a bad-input error (exit code 2).
-pub fn select(request: &StudyRequest) -> anyhow::Result<Selection> {
+pub fn select(request: &StudyRequest) -> crate::Result<Selection> {
     let mut matrix = load_matrix(&request.matrix)?;
     let shift = request
         .shift
         .or(matrix.shift)
         .unwrap_or(engine::DEFAULT_SHIFT);
-    engine::add_reference_dumps(&mut matrix).map_err(bad_input)?;
-    let mut cases = matrix.cases(check_case).map_err(bad_input)?;
+    engine::add_reference_dumps(&mut matrix).map_err(StudyError::input)?;
+    let mut cases = matrix.cases(check_case).map_err(StudyError::input)?;
     if let Some(text) = &request.filter {
-        let filter: Filter = text.parse().map_err(bad_input)?;
-        cases = filter.apply(&matrix, cases).map_err(bad_input)?;
+        let filter: Filter = text.parse().map_err(StudyError::input)?;
+        cases = filter.apply(&matrix, cases).map_err(StudyError::input)?;
     }
     cases.sort_by(|a, b| a.id.cmp(&b.id));
     let filtered_ids = cases.iter().map(|c| c.id.clone()).collect();
     if let Some(text) = &request.shard {
-        let shard: Shard = text.parse().map_err(bad_input)?;
+        let shard: Shard = text.parse().map_err(StudyError::input)?;
         cases = shard.select(cases);
     }
     let reference = request
         .reference
         .clone()
         .unwrap_or_else(|| engine::default_reference(&matrix));
-    let post = PostSettings {
-        reference,
-        shift,
-        grid: request.grid,
-    };
+    let post = PostSettings::new(reference, shift, request.grid);
     Ok(Selection {
         matrix,
         filter: request.filter.clone(),
         filtered_ids,
         cases,
         post,
+        checkpoints: request
+            .checkpoint_after
+            .map_or_else(CheckpointPolicy::default, |after_s| CheckpointPolicy {
+                after_s,
+            }),
     })
 }
 
 /// A built-in matrix by name, else a TOML file.
-fn load_matrix(name: &str) -> anyhow::Result<Matrix> {
+fn load_matrix(name: &str) -> crate::Result<Matrix> {
     if let Some(m) = matrix::built_in(name) {
         return Ok(m);
     }
     let path = Path::new(name);
     if path.is_file() {
-        return matrix::from_toml_file(path, check_case).map_err(bad_input);
+        return matrix::from_toml_file(path, check_case).map_err(StudyError::input);
     }
-    Err(bad_input(format!(
+    Err(StudyError::input(format!(
         "unknown matrix `{name}`: the built-in ones are {} (see --list), or give a matrix TOML file",
         matrix::BUILT_IN.join(", ")
     )))
 }
 
 /// The `--list` text: name, number of cases and description per matrix.
-pub fn list_matrices() -> anyhow::Result<String> {
+pub fn list_matrices() -> String {
     let mut text = String::new();
     for name in matrix::BUILT_IN {
         let m = matrix::built_in(name).expect("BUILT_IN names built-in matrices");
-        writeln!(text, "{name:<14} {:>4} cases  {}", m.len(), m.description)?;
-        writeln!(text, "{:<14}             axes: {}", "", m.axes_summary())?;
+        text += &format!("{name:<14} {:>4} cases  {}\n", m.len(), m.description);
+        text += &format!("{:<14}             axes: {}\n", "", m.axes_summary());
     }
-    writeln!(
-        text,
-        "\nA matrix can also be a TOML file (axes, fixed parameters, reference, shift);\n\
-         see the README section \"Parameter studies\"."
-    )?;
-    Ok(text)
+    text += "\nA matrix can also be a TOML file (axes, fixed parameters, reference, shift);\n\
+             see the README section \"Parameter studies\".\n";
+    text
 }
 
 /// What a study run did, printed at its end.
@@ -188,18 +192,26 @@ pub fn run(
     selection: &Selection,
     jobs: Option<usize>,
     retry_failed: bool,
-) -> anyhow::Result<StudyDone> {
+) -> crate::Result<StudyDone> {
     if jobs == Some(0) {
-        return Err(bad_input("--jobs must be at least 1"));
+        return Err(StudyError::input("--jobs must be at least 1"));
     }
-    let engine = WetbedEngine::new(selection.post.clone(), &selection.matrix).map_err(bad_input)?;
+    let engine = WetbedEngine::new(
+        selection.post.clone(),
+        selection.checkpoints,
+        &selection.matrix,
+    )
+    .map_err(StudyError::input)?;
     let study = StudyDir::new(out);
     // Refuse before anything is written when the results cannot fit.
     let need = disk::estimate_study(Some(&study), selection, &engine, retry_failed)?;
-    disk::ensure_room(out, &need).map_err(bad_input)?;
-    study
-        .prepare()
-        .with_context(|| format!("cannot prepare the study directory {}", out.display()))?;
+    disk::ensure_room(out, &need).map_err(StudyError::input)?;
+    study.prepare().map_err(|e| {
+        StudyError::internal(format!(
+            "cannot prepare the study directory {}: {e}",
+            out.display()
+        ))
+    })?;
     study.write_study_json(&study_json(selection))?;
     run_cases_of(&study, &selection.cases, &engine, jobs, retry_failed)
 }
@@ -213,18 +225,21 @@ pub fn run_import(
     post: PostSettings,
     jobs: Option<usize>,
     retry_failed: bool,
-) -> anyhow::Result<StudyDone> {
+) -> crate::Result<StudyDone> {
     if jobs == Some(0) {
-        return Err(bad_input("--jobs must be at least 1"));
+        return Err(StudyError::input("--jobs must be at least 1"));
     }
     let runs = import::read_runs(runs_file)?;
     wetbed_reference::resolve_spec(&post.reference, None)
-        .map_err(|e| bad_input(format!("--reference {}: {e}", post.reference)))?;
+        .map_err(|e| StudyError::input(format!("--reference {}: {e}", post.reference)))?;
     let engine = import::ImportEngine::new(post.clone(), &runs);
     let study = StudyDir::new(out);
-    study
-        .prepare()
-        .with_context(|| format!("cannot prepare the study directory {}", out.display()))?;
+    study.prepare().map_err(|e| {
+        StudyError::internal(format!(
+            "cannot prepare the study directory {}: {e}",
+            out.display()
+        ))
+    })?;
     study.write_study_json(&json!({
         "wetbed_version": env!("CARGO_PKG_VERSION"),
         "import": runs_file,
@@ -244,7 +259,7 @@ fn run_cases_of(
     engine: &dyn runner::Engine,
     jobs: Option<usize>,
     retry_failed: bool,
-) -> anyhow::Result<StudyDone> {
+) -> crate::Result<StudyDone> {
     let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
     let parallelism = Parallelism::new(jobs, cores, cases.len());
     let progress = indicatif::MultiProgress::new();
@@ -279,7 +294,7 @@ fn run_cases_of(
 
 /// Writes `study.parquet` and `study.csv` from every recorded case of the
 /// study directory; returns the rows and the folders left out.
-fn write_table(study: &StudyDir) -> anyhow::Result<table::Gathered> {
+fn write_table(study: &StudyDir) -> crate::Result<table::Gathered> {
     let gathered = table::rows(study)?;
     wetbed_reports::write_study_table(study.root(), &gathered.rows)?;
     Ok(gathered)

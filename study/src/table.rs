@@ -5,9 +5,9 @@
 //! Every other folder under `cases/` is left out with its reason, which the
 //! study prints: a case still running or killed half way (no record yet), a
 //! record that does not read, a hidden folder (no case id starts with a
-//! dot). The numbers come from the case's `run.json` (particles, steps, wall
-//! time; an imported run's `import.json` gives its particles), `post/metrics.json` (errors, error band, fronts) and `probe.csv`
-//! (the pressure noise, see [`super::probe`]): a missing file or key is a
+//! dot). The numbers come from the case's run manifest (particles, steps,
+//! wall time; an imported run's import record gives its particles) and its
+//! metrics (errors, error band, fronts, pressure noise): a missing file is a
 //! missing cell, but a file that is there and malformed is an error naming
 //! it (exit code 2), never a silently empty row.
 
@@ -16,12 +16,15 @@ use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
+use wetbed_io::layout;
+use wetbed_io::run_json::RunManifest;
+use wetbed_postproc::Metrics;
 use wetbed_reports::StudyRow;
 use wetbed_reports::inputs::read_json;
 use wetbed_reports::table::{STATUS_FAILED, STATUS_OK};
 
 use super::store::{CaseRecord, CaseStatus, StudyDir, record_state};
-use crate::exit::bad_input;
+use crate::error::StudyError;
 
 /// A folder under `cases/` that is not in the table, and why.
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -41,58 +44,18 @@ pub struct Gathered {
     pub left_out: Vec<LeftOut>,
 }
 
-/// The part of `run.json` the table needs.
-#[derive(Deserialize, Default)]
-#[serde(default)]
-struct RunFacts {
-    particles: ParticleFacts,
-    steps: u64,
-    wall_time_s: f64,
-}
-
-#[derive(Deserialize, Default)]
-#[serde(default)]
-struct ParticleFacts {
-    fluid: u64,
-}
-
-/// The part of an imported run's `import.json` the table needs (it has no
-/// `run.json`: no steps, no wall time).
+/// The part of an imported run's import record the table needs (it has
+/// no run manifest: no steps, no wall time).
 #[derive(Deserialize, Default)]
 #[serde(default)]
 struct ImportFacts {
     fluid_particles: u64,
 }
 
-/// The part of `post/metrics.json` the table needs.
-#[derive(Deserialize, Default)]
-#[serde(default)]
-struct MetricFacts {
-    mean_error: Option<f64>,
-    mean_error_low: Option<f64>,
-    mean_error_high: Option<f64>,
-    floor: Option<FloorFacts>,
-    per_time: Vec<TimeFacts>,
-}
-
-#[derive(Deserialize, Default)]
-#[serde(default)]
-struct FloorFacts {
-    mean_error: Option<f64>,
-}
-
-#[derive(Deserialize, Default)]
-#[serde(default)]
-struct TimeFacts {
-    t_exp: f64,
-    error: Option<f64>,
-    front_sim: Option<f64>,
-}
-
 /// One row per recorded case under `STUDY_DIR/cases`, sorted by id, and
 /// every other folder with the reason it is left out. A malformed file of a
 /// recorded case is an error naming it.
-pub fn rows(study: &StudyDir) -> anyhow::Result<Gathered> {
+pub fn rows(study: &StudyDir) -> crate::Result<Gathered> {
     let mut gathered = Gathered::default();
     for dir in study.case_dirs()? {
         let folder = dir
@@ -122,50 +85,47 @@ pub fn rows(study: &StudyDir) -> anyhow::Result<Gathered> {
 }
 
 /// The row of a recorded case directory.
-fn row(dir: &Path, record: CaseRecord) -> anyhow::Result<StudyRow> {
-    let mut run: RunFacts = read_json(&dir.join("run.json"))
-        .map_err(bad_input)?
-        .unwrap_or_default();
-    if let Some(import) =
-        read_json::<ImportFacts>(&dir.join(super::import::IMPORT_FILE)).map_err(bad_input)?
-    {
-        run.particles.fluid = import.fluid_particles;
-    }
-    let ok = record.status == CaseStatus::Ok;
-    let metrics: MetricFacts = match ok {
-        true => read_json(&dir.join("post").join("metrics.json"))
-            .map_err(bad_input)?
-            .unwrap_or_default(),
-        false => MetricFacts::default(),
+fn row(dir: &Path, record: CaseRecord) -> crate::Result<StudyRow> {
+    let run: Option<RunManifest> = match RunManifest::read(dir) {
+        Ok(run) => Some(run),
+        Err(e) if e.is_not_found() => None,
+        Err(e) => return Err(StudyError::input(e)),
     };
-    let pressure_noise_pa = match ok {
-        true => super::probe::pressure_noise(dir).map_err(bad_input)?,
+    let import = read_json::<ImportFacts>(&dir.join(super::import::IMPORT_FILE))
+        .map_err(StudyError::input)?;
+    let particles = match (&import, &run) {
+        (Some(import), _) => import.fluid_particles,
+        (None, Some(run)) => run.particles.fluid as u64,
+        (None, None) => 0,
+    };
+    let ok = record.status == CaseStatus::Ok;
+    let metrics = match ok {
+        true => Metrics::read(&layout::post_dir(dir)).map_err(StudyError::input)?,
         false => None,
     };
+    let per_time = metrics.as_ref().map_or(&[][..], |m| &m.per_time[..]);
     Ok(StudyRow {
         case_id: record.id,
         status: if ok { STATUS_OK } else { STATUS_FAILED }.to_string(),
         failure: record.failure,
         params: parameters(&record.case),
-        particles: run.particles.fluid,
-        steps: run.steps,
-        wall_time_s: run.wall_time_s,
-        mean_error: metrics.mean_error,
-        mean_error_low: metrics.mean_error_low,
-        mean_error_high: metrics.mean_error_high,
-        mean_error_floor: metrics.floor.and_then(|f| f.mean_error),
-        pressure_noise_pa,
-        errors: metrics
-            .per_time
-            .iter()
-            .map(|t| t.error.unwrap_or(f64::NAN))
-            .collect(),
-        fronts: metrics
-            .per_time
+        particles,
+        steps: run.as_ref().map_or(0, |r| r.steps),
+        wall_time_s: run.as_ref().map_or(0.0, |r| r.wall_time_s),
+        mean_error: metrics.as_ref().map(|m| m.mean_error),
+        mean_error_low: metrics.as_ref().and_then(|m| m.mean_error_low),
+        mean_error_high: metrics.as_ref().and_then(|m| m.mean_error_high),
+        mean_error_floor: metrics
+            .as_ref()
+            .and_then(|m| m.floor.as_ref())
+            .map(|f| f.mean_error),
+        pressure_noise_pa: metrics.as_ref().and_then(|m| m.pressure_noise_pa),
+        errors: per_time.iter().map(|t| t.error).collect(),
+        fronts: per_time
             .iter()
             .map(|t| t.front_sim.unwrap_or(f64::NAN))
             .collect(),
-        t_exp: metrics.per_time.iter().map(|t| t.t_exp).collect(),
+        t_exp: per_time.iter().map(|t| t.t_exp).collect(),
     })
 }
 
@@ -182,7 +142,7 @@ fn parameters(case: &Value) -> BTreeMap<String, Value> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::study::store::write_record;
+    use crate::store::write_record;
     use serde_json::json;
     use std::fs;
 
@@ -192,12 +152,18 @@ mod tests {
         let study = StudyDir::new(tmp.path());
         study.prepare().unwrap();
         let ok = study.case_dir("a");
-        fs::create_dir_all(ok.join("post")).unwrap();
+        fs::create_dir_all(layout::post_dir(&ok)).unwrap();
         let run = json!({"particles": {"fluid": 812}, "steps": 90, "wall_time_s": 1.5});
-        fs::write(ok.join("run.json"), run.to_string()).unwrap();
-        let metrics = json!({"mean_error": 0.25, "per_time": [
-            {"t_exp": 0.156, "error": 0.2, "front_sim": 0.61},
-            {"t_exp": 0.219, "error": 0.3, "front_sim": null}]});
+        fs::write(layout::run_json(&ok), run.to_string()).unwrap();
+        let time = |t_exp: f64, error: f64, front_sim: Option<f64>| {
+            json!({"t_exp": t_exp, "t_sim": t_exp - 0.043, "error": error, "exp_nodes": 100,
+                   "mismatch_nodes": 20, "interpolated": false, "front_sim": front_sim,
+                   "front_exp": null})
+        };
+        let metrics = json!({"mean_error": 0.25, "shift": 0.043, "grid_spacing": 0.001,
+            "reference": "spheric-d38", "arc_radius": 0.01, "dummy_spacing": 0.005,
+            "d0": 0.0095, "wetbed_version": "test", "window": [0.38, 2.0, 0.0, 0.3],
+            "per_time": [time(0.156, 0.2, Some(0.61)), time(0.219, 0.3, None)]});
         fs::write(ok.join("post/metrics.json"), metrics.to_string()).unwrap();
         let record = CaseRecord {
             id: "a".into(),
@@ -246,7 +212,7 @@ mod tests {
         let study = StudyDir::new(tmp.path());
         study.prepare().unwrap();
         let dir = study.case_dir("a");
-        fs::create_dir_all(dir.join("post")).unwrap();
+        fs::create_dir_all(layout::post_dir(&dir)).unwrap();
         fs::write(dir.join("post/metrics.json"), "{\"mean_error\": 0.2,").unwrap();
         let record = CaseRecord {
             id: "a".into(),

@@ -18,12 +18,14 @@ use std::fs;
 use std::io;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicU64, Ordering};
+use wetbed_io::layout;
+use wetbed_io::run_json::{RunManifest, RunStatus};
 
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
 
 /// File name of the study's record inside a case directory.
-pub const RECORD_FILE: &str = "study-case.json";
+pub const RECORD_FILE: &str = layout::STUDY_CASE_JSON;
 
 /// How a case ended.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -82,7 +84,7 @@ impl StudyDir {
 
     /// `STUDY_DIR/cases`.
     pub fn cases_dir(&self) -> PathBuf {
-        self.root.join("cases")
+        self.root.join(layout::CASES_DIR)
     }
 
     /// `STUDY_DIR/cases/<id>`.
@@ -105,7 +107,7 @@ impl StudyDir {
     /// Writes `study.json` atomically.
     pub fn write_study_json(&self, value: &Value) -> io::Result<()> {
         let text = serde_json::to_string_pretty(value).map_err(io::Error::other)?;
-        write_atomic(&self.root.join("study.json"), text.as_bytes())
+        write_atomic(&self.root.join(layout::STUDY_JSON), text.as_bytes())
     }
 
     /// Deletes a directory so that no half-deleted state is ever seen under
@@ -184,7 +186,7 @@ pub fn plan_case(
 ) -> CasePlan {
     let run_current = finished.is_some_and(|stored| &stored == case);
     let record = read_record(case_dir).filter(|r| &r.case == case && &r.post == post);
-    let post_done = case_dir.join("post").join("metrics.json").is_file();
+    let post_done = layout::metrics_json(&layout::post_dir(case_dir)).is_file();
     match record {
         Some(r) if r.status == CaseStatus::Ok && run_current && post_done => CasePlan::Done,
         Some(r) if r.status == CaseStatus::Failed && !retry_failed => {
@@ -195,11 +197,10 @@ pub fn plan_case(
     }
 }
 
-/// The `case` of the `run.json` in `case_dir` when its status is `finished`.
+/// The case of the run manifest in `case_dir` when its run is finished.
 pub fn finished_run_case(case_dir: &Path) -> Option<Value> {
-    let text = fs::read_to_string(case_dir.join("run.json")).ok()?;
-    let mut run: Value = serde_json::from_str(&text).ok()?;
-    (run.get("status")? == "finished").then(|| run.get_mut("case").map(Value::take))?
+    let run: RunManifest = RunManifest::read(case_dir).ok()?;
+    (run.status == RunStatus::Finished).then_some(run.case)
 }
 
 /// Writes a file atomically and durably (the workspace's one writer,
@@ -229,9 +230,9 @@ mod tests {
     }
 
     fn finished_case(dir: &Path, case: &Value, post: &Value, status: CaseStatus) {
-        fs::create_dir_all(dir.join("post")).unwrap();
+        fs::create_dir_all(layout::post_dir(dir)).unwrap();
         let run = json!({"status": "finished", "case": case});
-        fs::write(dir.join("run.json"), run.to_string()).unwrap();
+        fs::write(layout::run_json(dir), run.to_string()).unwrap();
         fs::write(dir.join("post/metrics.json"), "{}").unwrap();
         let record = CaseRecord {
             id: "c".into(),
@@ -279,7 +280,7 @@ mod tests {
         fs::create_dir_all(&dir).unwrap();
         let case = json!({"res": 4});
         let run = json!({"status": "running", "case": case});
-        fs::write(dir.join("run.json"), run.to_string()).unwrap();
+        fs::write(layout::run_json(&dir), run.to_string()).unwrap();
         assert_eq!(
             plan_case(&dir, &case, &json!({}), same(&dir), false),
             CasePlan::Run

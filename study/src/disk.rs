@@ -7,6 +7,7 @@
 //! each constant); the estimate ignores what a rerun wipes first, so it
 //! errs on the safe side.
 
+use crate::StudyError;
 use std::path::Path;
 
 use serde_json::Value;
@@ -186,7 +187,7 @@ pub fn estimate_study(
     selection: &Selection,
     engine: &dyn Engine,
     retry_failed: bool,
-) -> anyhow::Result<DiskEstimate> {
+) -> crate::Result<DiskEstimate> {
     let grid = selection
         .post
         .grid
@@ -201,13 +202,19 @@ pub fn estimate_study(
         if matches!(todo, CasePlan::Done | CasePlan::KnownFailure(_)) {
             continue;
         }
-        let config: CaseConfig = serde_json::from_value(Value::Object(case.params.clone()))
-            .map_err(|e| anyhow::anyhow!("case {}: {e}", case.id))?;
+        let mut config: CaseConfig = serde_json::from_value(Value::Object(case.params.clone()))
+            .map_err(|e| StudyError::internal(format!("case {}: {e}", case.id)))?;
+        config.checkpoint_every = selection.checkpoints.interval(&config);
         let times = match times_by_depth.iter().find(|(d, _)| *d == config.depth) {
             Some(&(_, n)) => n,
             None => {
                 let n = wetbed_reference::resolve(&selection.post.reference, config.depth)
-                    .map_err(|e| anyhow::anyhow!("--reference {}: {e}", selection.post.reference))?
+                    .map_err(|e| {
+                        StudyError::internal(format!(
+                            "--reference {}: {e}",
+                            selection.post.reference
+                        ))
+                    })?
                     .times()
                     .len();
                 times_by_depth.push((config.depth, n));
@@ -215,9 +222,8 @@ pub fn estimate_study(
             }
         };
         let particles = match todo {
-            CasePlan::Run => {
-                particles(&config).map_err(|e| anyhow::anyhow!("case {}: {e}", case.id))?
-            }
+            CasePlan::Run => particles(&config)
+                .map_err(|e| StudyError::internal(format!("case {}: {e}", case.id)))?,
             _ => 0,
         };
         estimate.add(&config, &todo, particles, times, grid);
@@ -227,14 +233,18 @@ pub fn estimate_study(
 
 /// The `--dry-run` line: the estimate for what is not complete in `out`
 /// (everything without `--out`), and the room on its disk.
-pub fn dry_run_line(selection: &Selection, out: Option<&Path>) -> anyhow::Result<String> {
-    let engine = WetbedEngine::new(selection.post.clone(), &selection.matrix)
-        .map_err(crate::exit::bad_input)?;
+pub fn dry_run_line(selection: &Selection, out: Option<&Path>) -> crate::Result<String> {
+    let engine = WetbedEngine::new(
+        selection.post.clone(),
+        selection.checkpoints,
+        &selection.matrix,
+    )
+    .map_err(StudyError::input)?;
     let study = out.map(StudyDir::new);
     let estimate = estimate_study(study.as_ref(), selection, &engine, false)?;
     let mut line = estimate.describe();
     if let Some(dir) = out {
-        let free = free_bytes(dir).map_err(crate::exit::bad_input)?;
+        let free = free_bytes(dir).map_err(StudyError::input)?;
         line += &format!(
             "; {} has {} free, {} needed with the {:.0} % margin",
             dir.display(),

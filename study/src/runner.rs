@@ -6,10 +6,12 @@
 //! fails (a blow-up, a post-processing error, even a panic) is recorded as
 //! failed with its reason and the others go on.
 
+use crate::StudyError;
 use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::path::Path;
 use std::sync::Mutex;
 use std::sync::atomic::{AtomicUsize, Ordering};
+use wetbed_io::layout;
 
 use indicatif::{MultiProgress, ProgressBar, ProgressStyle};
 use serde::Serialize;
@@ -188,7 +190,7 @@ pub fn run_cases(
     retry_failed: bool,
     progress: &MultiProgress,
     after_each: &(dyn Fn(&CaseOutcome) + Sync),
-) -> anyhow::Result<Vec<CaseOutcome>> {
+) -> crate::Result<Vec<CaseOutcome>> {
     study.prepare()?;
     let study_bar = progress.add(ProgressBar::new(cases.len() as u64));
     study_bar.set_style(bar_style(
@@ -197,7 +199,7 @@ pub fn run_cases(
     study_bar.set_prefix("study");
     let next = AtomicUsize::new(0);
     let outcomes = Mutex::new(vec![None; cases.len()]);
-    let worker = || -> anyhow::Result<()> {
+    let worker = || -> crate::Result<()> {
         let pool = rayon::ThreadPoolBuilder::new()
             .num_threads(parallelism.threads_per_case)
             .build()?;
@@ -223,7 +225,7 @@ pub fn run_cases(
             outcomes.lock().expect("no worker panics holding the lock")[i] = Some(outcome);
         }
     };
-    let results: Vec<anyhow::Result<()>> = std::thread::scope(|scope| {
+    let results: Vec<crate::Result<()>> = std::thread::scope(|scope| {
         let handles: Vec<_> = (0..parallelism.jobs).map(|_| scope.spawn(worker)).collect();
         handles
             .into_iter()
@@ -231,7 +233,7 @@ pub fn run_cases(
             .collect()
     });
     study_bar.finish();
-    results.into_iter().collect::<anyhow::Result<()>>()?;
+    results.into_iter().collect::<crate::Result<()>>()?;
     let outcomes = outcomes.into_inner().expect("workers are done");
     Ok(outcomes
         .into_iter()
@@ -289,10 +291,10 @@ pub fn plan(
     case: &Case,
     engine: &dyn Engine,
     retry_failed: bool,
-) -> anyhow::Result<Planned> {
+) -> crate::Result<Planned> {
     let canonical = engine
         .canonical_case(&Value::Object(case.params.clone()))
-        .map_err(|e| anyhow::anyhow!("case {}: {e}", case.id))?;
+        .map_err(|e| StudyError::internal(format!("case {}: {e}", case.id)))?;
     let post_key = engine.case_post_key(case);
     let dir = study.case_dir(&case.id);
     let finished = engine.finished_case(&dir);
@@ -311,7 +313,7 @@ fn complete_case(
     engine: &dyn Engine,
     retry_failed: bool,
     bar: &ProgressBar,
-) -> anyhow::Result<CaseOutcome> {
+) -> crate::Result<CaseOutcome> {
     let dir = study.case_dir(&case.id);
     let outcome = |action, status, failure| CaseOutcome {
         id: case.id.clone(),
@@ -334,7 +336,7 @@ fn complete_case(
             ));
         }
         CasePlan::PostOnly => {
-            study.wipe(&dir.join("post"))?;
+            study.wipe(&layout::post_dir(&dir))?;
             Action::Posted
         }
         CasePlan::Run if engine.resumable(&case.params, &dir) => Action::Resumed,
@@ -393,7 +395,7 @@ fn panic_message(panic: &Box<dyn std::any::Any + Send>) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::study::matrix::{Axis, Matrix};
+    use crate::matrix::{Axis, Matrix};
     use serde_json::json;
     use std::fs;
 
@@ -438,12 +440,12 @@ mod tests {
                 return Err("blew up at step 7".into());
             }
             let run = json!({ "status": "finished", "case": params });
-            fs::write(dir.join("run.json"), run.to_string()).map_err(|e| e.to_string())
+            fs::write(layout::run_json(dir), run.to_string()).map_err(|e| e.to_string())
         }
         fn post(&self, dir: &Path, _: &ProgressBar) -> Result<(), String> {
             self.posts.fetch_add(1, Ordering::SeqCst);
             assert!(!dir.ends_with(self.panic_post), "index out of bounds");
-            fs::create_dir_all(dir.join("post")).map_err(|e| e.to_string())?;
+            fs::create_dir_all(layout::post_dir(dir)).map_err(|e| e.to_string())?;
             fs::write(dir.join("post/metrics.json"), "{}").map_err(|e| e.to_string())
         }
     }
@@ -544,7 +546,7 @@ mod tests {
         run(&study, &FakeEngine::new(), false);
         // As if killed mid-run: run.json says running, a stray dump lies around.
         let dir = study.case_dir("res2");
-        fs::write(dir.join("run.json"), r#"{"status":"running","case":{}}"#).unwrap();
+        fs::write(layout::run_json(&dir), r#"{"status":"running","case":{}}"#).unwrap();
         fs::write(dir.join("stray.parquet"), "x").unwrap();
         let engine = FakeEngine::new();
         let again = run(&study, &engine, false);
@@ -579,7 +581,7 @@ mod tests {
         let study = StudyDir::new(tmp.path());
         run(&study, &FakeEngine::new(), false);
         let dir = study.case_dir("res2");
-        fs::write(dir.join("run.json"), r#"{"status":"running","case":{}}"#).unwrap();
+        fs::write(layout::run_json(&dir), r#"{"status":"running","case":{}}"#).unwrap();
         fs::write(dir.join("checkpoint"), "state").unwrap();
         let engine = ResumingEngine(FakeEngine::new());
         let par = Parallelism::new(Some(1), 1, 3);

@@ -14,8 +14,11 @@ use indicatif::ProgressBar;
 use serde::Serialize;
 use serde_json::Value;
 
+use wetbed_solver::resume::ResumePlan;
+
 use super::matrix::{Matrix, Params};
 use super::runner::Engine;
+use crate::checkpoints::CheckpointPolicy;
 
 /// The paper's time shift t_exp - t_sim, s (section 2.4), post's default.
 pub use wetbed_postproc::DEFAULT_SHIFT;
@@ -36,6 +39,21 @@ pub struct PostSettings {
     pub shift: f64,
     /// Grid spacing, m (`None`: post's default).
     pub grid: Option<f64>,
+    /// The metric's version ([`wetbed_postproc::METRIC_VERSION`]): when it
+    /// changes, every finished case is post-processed again, not re-run.
+    pub metric_version: u32,
+}
+
+impl PostSettings {
+    /// The settings of this wetbed's metric.
+    pub fn new(reference: String, shift: f64, grid: Option<f64>) -> Self {
+        Self {
+            reference,
+            shift,
+            grid,
+            metric_version: wetbed_postproc::METRIC_VERSION,
+        }
+    }
 }
 
 /// Checks that a parameter table is a case the solver accepts.
@@ -114,20 +132,26 @@ pub fn add_reference_dumps(matrix: &mut Matrix) -> Result<(), String> {
     Ok(())
 }
 
-/// The solver and the post-processor with a study's post options.
+/// The solver and the post-processor with a study's post options and
+/// checkpoint policy.
 pub struct WetbedEngine {
     post: PostSettings,
+    checkpoints: CheckpointPolicy,
 }
 
 impl WetbedEngine {
     /// An engine for `post`; fails when the reference cannot be resolved
     /// for the depths of the matrix.
-    pub fn new(post: PostSettings, matrix: &Matrix) -> Result<Self, String> {
+    pub fn new(
+        post: PostSettings,
+        checkpoints: CheckpointPolicy,
+        matrix: &Matrix,
+    ) -> Result<Self, String> {
         for depth in depths(matrix) {
             wetbed_reference::resolve(&post.reference, depth)
                 .map_err(|e| format!("--reference {}: {e}", post.reference))?;
         }
-        Ok(WetbedEngine { post })
+        Ok(WetbedEngine { post, checkpoints })
     }
 }
 
@@ -149,7 +173,9 @@ fn depths(matrix: &Matrix) -> Vec<f64> {
 
 impl Engine for WetbedEngine {
     fn canonical_case(&self, case: &Value) -> Result<Value, String> {
-        let config = case_config(case)?;
+        // The checkpoint interval is not part of a case's identity: turning
+        // checkpoints on or changing their interval never re-runs a case.
+        let config = case_config(case)?.identity();
         // Through text, as run.json stores it, so both sides compare alike.
         let text = serde_json::to_string(&config).map_err(|e| e.to_string())?;
         serde_json::from_str(&text).map_err(|e| e.to_string())
@@ -160,7 +186,8 @@ impl Engine for WetbedEngine {
     }
 
     fn run(&self, params: &Params, dir: &Path, bar: &ProgressBar) -> Result<(), String> {
-        let config = case_config(&Value::Object(params.clone()))?;
+        let mut config = case_config(&Value::Object(params.clone()))?;
+        config.checkpoint_every = self.checkpoints.interval(&config);
         let mut sink = BarSink(bar);
         let result = if self.resumable(params, dir) {
             wetbed_solver::run::resume_run(dir, &mut sink)
@@ -170,15 +197,14 @@ impl Engine for WetbedEngine {
         result.map(|_| ()).map_err(|e| e.to_string())
     }
 
-    /// A readable checkpoint of this very case (same parameters, checkpoints
-    /// on): the run goes on from it, bit for bit as if never stopped.
+    /// A readable checkpoint of this very case (same parameters, whatever
+    /// the checkpoint interval): the run goes on from it, bit for bit as if
+    /// never stopped.
     fn resumable(&self, params: &Params, dir: &Path) -> bool {
         let Ok(config) = case_config(&Value::Object(params.clone())) else {
             return false;
         };
-        let path = dir.join(wetbed_solver::run::CHECKPOINT_FILE);
-        config.checkpoint_every > 0.0
-            && wetbed_solver::run::Checkpoint::read(&path).is_ok_and(|c| c.case == config)
+        ResumePlan::of(dir).is_ok_and(|plan| plan.continues(&config))
     }
 
     fn post(&self, dir: &Path, bar: &ProgressBar) -> Result<(), String> {
@@ -218,7 +244,7 @@ impl wetbed_solver::ProgressSink for BarSink<'_> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::study::matrix::built_in;
+    use crate::matrix::built_in;
 
     #[test]
     fn quick_dumps_at_every_spheric_time_minus_the_shift() {
@@ -246,11 +272,8 @@ mod tests {
     #[test]
     fn the_canonical_case_fills_the_solver_defaults() {
         let engine = WetbedEngine {
-            post: PostSettings {
-                reference: "stoker".into(),
-                shift: 0.043,
-                grid: None,
-            },
+            post: PostSettings::new("stoker".into(), 0.043, None),
+            checkpoints: CheckpointPolicy::default(),
         };
         let canonical = engine
             .canonical_case(&serde_json::json!({"res": 5}))
@@ -282,7 +305,7 @@ prefix = "fill"
 values = [0.15, 0.168]
 "#;
         let path = std::path::Path::new("reading.toml");
-        let m = crate::study::matrix::from_toml_str(text, path, check_case).unwrap();
+        let m = crate::matrix::from_toml_str(text, path, check_case).unwrap();
         let ids: Vec<String> = m
             .cases(check_case)
             .unwrap()
@@ -299,6 +322,6 @@ values = [0.15, 0.168]
             ]
         );
         let bad = text.replace("\"ls-dyna\"", "\"lsdyna\"");
-        assert!(crate::study::matrix::from_toml_str(&bad, path, check_case).is_err());
+        assert!(crate::matrix::from_toml_str(&bad, path, check_case).is_err());
     }
 }

@@ -237,7 +237,7 @@ impl Shard {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::study::matrix::{Params, built_in};
+    use crate::matrix::{Params, built_in};
 
     fn any_case(_: &Params) -> Result<(), String> {
         Ok(())
