@@ -3,9 +3,9 @@
 
 use std::fmt::Write;
 
-use crate::figure::FigureFiles;
 use crate::figures::BuiltFigure;
 use crate::inputs::TimeMetrics;
+use crate::plot::FigureFiles;
 use crate::study::{Case, Study, short_value, value_text};
 
 /// The page's style sheet.

@@ -11,9 +11,10 @@
 //! Entry points: [`write_study_table`] / [`read_study_table`] for the study
 //! runner, [`write_report`] (or [`write_report_with`] to pick the case and
 //! time of Figure 3) for `wetbed report` and `wetbed demo`. Every figure is
-//! a [`figure::Figure`] (a grid of x-y, bar or field panels) built by a
-//! function of [`figures`] and drawn by [`figure::render`]; Figure 9 accepts
-//! an uncertainty interval per bar ([`figures::Fig9Bar::low`]/`high`).
+//! a [`plot::Figure`] (a grid of x-y, bar or field panels) built by a
+//! function of [`figures`] (one module per figure family) and drawn by
+//! [`plot::render`]; Figure 9 accepts an uncertainty interval per bar
+//! ([`figures::Fig9Bar::low`]/`high`).
 //! [`surfaces`] draws a single run's surfaces (gauges, the animated GIF)
 //! from the numbers `wetbed_postproc` computed.
 
@@ -22,13 +23,13 @@
 mod atomic;
 pub mod convergence;
 mod error;
-pub mod figure;
 pub mod figures;
 pub mod floor;
 mod fonts;
 mod html;
 pub mod inputs;
 pub mod noise;
+pub mod plot;
 pub mod questions;
 mod report;
 pub mod study;

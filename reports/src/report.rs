@@ -10,7 +10,6 @@ use serde::Serialize;
 use crate::ReportError;
 use crate::atomic::write_bytes_atomically;
 use crate::convergence::{ConvergenceNumbers, convergence_numbers};
-use crate::figure::{FigureFiles, render};
 use crate::figures::{
     BuiltFigure, Fig9Numbers, FigureKind, case_figure, convergence_figures, error_time_figure,
     field_figure, fig9_axes, fig9_figure, fig9_numbers, front_time_figure, noise_figure,
@@ -19,6 +18,7 @@ use crate::figures::{
 use crate::floor::{InstrumentShare, instrument_shares};
 use crate::html::{Drawn, Page, number, percent};
 use crate::noise::{NoiseGroup, noise_groups};
+use crate::plot::{FigureFiles, render};
 use crate::questions::{Answers, answer};
 use crate::study::Study;
 

@@ -11,7 +11,7 @@ use plotters::prelude::RGBColor;
 use wetbed_postproc::{Gauges, RunSurfaces};
 
 use crate::ReportError;
-use crate::figure::{Figure, Layer, Panel, SeriesLabelPosition, XyPanel, series_color};
+use crate::plot::{Figure, Layer, Panel, SeriesLabelPosition, XyPanel, series_color};
 
 /// The animation's file name, beside the post's files.
 pub const ANIMATION_FILE: &str = "surface.gif";
@@ -149,7 +149,7 @@ pub fn write_surface_animation(
     surfaces: &RunSurfaces,
     run: &str,
 ) -> Result<(), ReportError> {
-    crate::figure::render_animation(&animation_frames(surfaces, run), path, FRAME_MS)
+    crate::plot::render_animation(&animation_frames(surfaces, run), path, FRAME_MS)
 }
 
 #[cfg(test)]
@@ -222,13 +222,13 @@ mod tests {
         assert_eq!(gif.windows(3).filter(|w| w == b"\x21\xf9\x04").count(), 3);
         let mut frames = animation_frames(&surfaces(), "run");
         frames[1].panel_size = (10, 10);
-        let err = crate::figure::render_animation(&frames, &path, 100).unwrap_err();
+        let err = crate::plot::render_animation(&frames, &path, 100).unwrap_err();
         assert!(
             err.to_string()
                 .contains("the frames of a GIF share one size"),
             "{err}"
         );
-        let empty = crate::figure::render_animation(&[], &path, 100).unwrap_err();
+        let empty = crate::plot::render_animation(&[], &path, 100).unwrap_err();
         assert!(empty.to_string().contains("at least one frame"), "{empty}");
     }
 }

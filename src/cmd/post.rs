@@ -311,10 +311,7 @@ fn draw_surfaces(
         &name,
     )?;
     if let Some(gauges) = gauges {
-        wetbed_reports::figure::render(
-            &wetbed_reports::surfaces::gauge_figure(gauges, &name),
-            out,
-        )?;
+        wetbed_reports::plot::render(&wetbed_reports::surfaces::gauge_figure(gauges, &name), out)?;
     }
     Ok(())
 }

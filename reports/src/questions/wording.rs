@@ -1,145 +1,15 @@
-//! The paper's open questions (issue 6), answered from the study's numbers:
-//! does DBC remove the front-ahead tendency of the penalty walls, does the
-//! `modern` preset beat every configuration of the paper, and how does the
-//! pressure noise change with c0, density diffusion and the Shepard
-//! filter. Every sentence is phrased from a computed comparison; a
-//! comparison without the cases it needs says so.
-//!
-//! Like is compared with like: a "matched pair" is two finished cases that
-//! differ in one parameter only (every other parameter that varies in the
-//! study, resolution included, is equal).
+//! The open questions' sentences, phrased from the numbers of
+//! [`super::analysis`]; a comparison without the cases it needs says so.
 
-use serde::Serialize;
-
-use crate::convergence::Configurations;
+use super::analysis::{
+    FrontVerdict, PairedMeans, beaten_by, best_of, case_front_shift, configuration_bests,
+    front_lead, matched_pairs, noise_comparisons, paired_means, pairs_by_c0,
+};
 use crate::noise::{case_noise, noise_groups, varying_noise_params};
-use crate::study::{Case, Study, short_value, value_text};
+use crate::study::{Case, Study, short_value};
 
 /// The paper's mean error range for d = 18 mm (its section 4, Figure 9).
 const PAPER_ERROR_RANGE: &str = "15 to 20 % (for its d = 18 mm)";
-
-/// How far the simulated front is ahead of the experiment's, m: the mean
-/// over the reference times where both are known of front_sim - front_exp.
-pub fn front_lead(case: &Case) -> Option<f64> {
-    let metrics = case.metrics.as_ref()?;
-    let leads: Vec<f64> = metrics
-        .per_time
-        .iter()
-        .filter_map(|t| Some(t.front_sim? - t.front_exp?))
-        .collect();
-    mean(&leads)
-}
-
-/// The time shift that puts the simulated front where the experiment's is,
-/// s: for each reference time k with an experimental front x_k, the
-/// simulation time at which the simulated front track (front_sim at
-/// t_exp - `shift`) reaches x_k, by linear interpolation on the first
-/// segment that crosses it; the shift is the mean of t_exp,k minus those
-/// times. A shift above the one used (0.043 s in the paper) means the
-/// simulated front runs ahead. Times, s; fronts, m. `None` when no
-/// experimental front lies within the simulated track.
-pub fn front_time_shift(
-    t_exp: &[f64],
-    front_sim: &[Option<f64>],
-    front_exp: &[Option<f64>],
-    shift: f64,
-) -> Option<f64> {
-    let track: Vec<(f64, f64)> = t_exp
-        .iter()
-        .zip(front_sim)
-        .filter_map(|(&t, x)| Some((t - shift, (*x)?)))
-        .collect();
-    let crossing = |x: f64| {
-        track.windows(2).find_map(|w| {
-            let ((t0, x0), (t1, x1)) = (w[0], w[1]);
-            let inside = (x0 <= x && x <= x1) || (x1 <= x && x <= x0);
-            (inside && x1 != x0).then(|| t0 + (x - x0) / (x1 - x0) * (t1 - t0))
-        })
-    };
-    let lags: Vec<f64> = t_exp
-        .iter()
-        .zip(front_exp)
-        .filter_map(|(&t, x)| crossing((*x)?).map(|t_sim| t - t_sim))
-        .collect();
-    mean(&lags)
-}
-
-/// [`front_time_shift`] of a case from its `metrics.json`.
-pub fn case_front_shift(case: &Case, shift: f64) -> Option<f64> {
-    let per_time = &case.metrics.as_ref()?.per_time;
-    let t: Vec<f64> = per_time.iter().map(|p| p.t_exp).collect();
-    let sim: Vec<Option<f64>> = per_time.iter().map(|p| p.front_sim).collect();
-    let exp: Vec<Option<f64>> = per_time.iter().map(|p| p.front_exp).collect();
-    front_time_shift(&t, &sim, &exp, shift)
-}
-
-fn mean(values: &[f64]) -> Option<f64> {
-    (!values.is_empty()).then(|| values.iter().sum::<f64>() / values.len() as f64)
-}
-
-/// The finished cases with `param` = `a` and = `b` that agree on every
-/// other varying parameter, as (a case, b case) pairs.
-pub fn matched_pairs<'s>(
-    study: &'s Study,
-    param: &str,
-    a: &str,
-    b: &str,
-) -> Vec<(&'s Case, &'s Case)> {
-    let others: Vec<&str> = study
-        .axes
-        .iter()
-        .map(|x| x.name.as_str())
-        .filter(|n| *n != param)
-        .collect();
-    let finished = || study.cases.iter().filter(|c| c.mean_error().is_some());
-    finished()
-        .filter(|c| c.param(param) == a)
-        .filter_map(|ca| {
-            finished()
-                .find(|cb| {
-                    cb.param(param) == b && others.iter().all(|n| cb.param(n) == ca.param(n))
-                })
-                .map(|cb| (ca, cb))
-        })
-        .collect()
-}
-
-/// Means of `value` over the first and the second cases of `pairs` (the
-/// pairs where both have a value).
-fn paired_means(
-    pairs: &[(&Case, &Case)],
-    value: impl Fn(&Case) -> Option<f64>,
-) -> Option<(f64, f64, usize)> {
-    let both: Vec<(f64, f64)> = pairs
-        .iter()
-        .filter_map(|(a, b)| Some((value(a)?, value(b)?)))
-        .collect();
-    let (xs, ys): (Vec<f64>, Vec<f64>) = both.iter().copied().unzip();
-    Some((mean(&xs)?, mean(&ys)?, both.len()))
-}
-
-/// The answers: numbers for `figures.json` and sentences for the page.
-#[derive(Debug, Clone, Serialize, Default)]
-pub struct Answers {
-    /// Penalty against DBC walls: front lead and front-based time shift.
-    pub fronts: Vec<String>,
-    /// The modern preset against the paper's configurations.
-    pub modern: Vec<String>,
-    /// The pressure noise against c0, density diffusion and Shepard.
-    pub noise: Vec<String>,
-    /// The best mean error of the study, beside the paper's.
-    pub best: Vec<String>,
-}
-
-/// Answers the open questions from `study`.
-pub fn answer(study: &Study) -> Answers {
-    Answers {
-        fronts: fronts_answer(study),
-        modern: modern_answer(study),
-        noise: noise_answer(study),
-        best: best_answer(study),
-    }
-}
 
 fn cm(m: f64) -> String {
     format!("{:.1} cm", 100.0 * m)
@@ -152,18 +22,18 @@ fn ahead_or_behind(lead: f64) -> &'static str {
 /// Does DBC remove the front-ahead tendency? Matched penalty/dbc pairs,
 /// over all of them and, when the speed of sound varies, at each c0 (the
 /// Monaghan viscosity scales with c0, so the two speeds answer differently).
-fn fronts_answer(study: &Study) -> Vec<String> {
+pub(super) fn fronts_answer(study: &Study) -> Vec<String> {
     let pairs = matched_pairs(study, "walls", "penalty", "dbc");
-    let Some((lead_p, lead_d, n)) = paired_means(&pairs, front_lead) else {
+    let Some(leads) = paired_means(&pairs, front_lead) else {
         return vec!["Penalty against DBC walls: not enough cases (no pair of finished cases that differ only in the wall model and have a front).".to_owned()];
     };
     let mut text = vec![format!(
         "Over {} that differ only in the wall model, the simulated front is on average {}.",
-        counted(n, "pair of cases", "pairs of cases"),
-        wall_leads(lead_p, lead_d)
+        counted(leads.pairs, "pair of cases", "pairs of cases"),
+        wall_leads(leads)
     )];
     let sentence = match paired_means(&pairs, |c| case_front_shift(c, study.shift)) {
-        Some((shift_p, shift_d, m)) => format!(
+        Some(PairedMeans { first: shift_p, second: shift_d, pairs: m }) => format!(
             "The time shift that puts the simulated front on the experiment's is {shift_p:.3} s with penalty walls and {shift_d:.3} s with DBC walls (mean over {}; the comparison uses {:.3} s, and a larger best shift means the front runs ahead).",
             counted(m, "pair", "pairs"),
             study.shift
@@ -172,31 +42,24 @@ fn fronts_answer(study: &Study) -> Vec<String> {
     };
     text.push(sentence);
     text.extend(fronts_by_c0(study, &pairs));
-    text.push(front_verdict(lead_p, lead_d).to_owned());
+    text.push(verdict_sentence(FrontVerdict::of(leads.first, leads.second)).to_owned());
     text
 }
 
 /// One sentence per speed of sound of the matched wall pairs, with its
 /// verdict, when there is more than one.
 fn fronts_by_c0(study: &Study, pairs: &[(&Case, &Case)]) -> Vec<String> {
-    let mut speeds: Vec<String> = pairs.iter().map(|(a, _)| a.param("c0")).collect();
-    let by_value = |s: &String| s.parse::<f64>().unwrap_or(f64::INFINITY);
-    speeds.sort_by(|a, b| by_value(a).total_cmp(&by_value(b)).then_with(|| a.cmp(b)));
-    speeds.dedup();
-    if speeds.len() < 2 {
-        return Vec::new();
-    }
-    speeds
+    pairs_by_c0(pairs)
         .iter()
-        .filter_map(|c0| {
-            let at_c0: Vec<(&Case, &Case)> = pairs
-                .iter()
-                .copied()
-                .filter(|(a, _)| a.param("c0") == *c0)
-                .collect();
-            let (lead_p, lead_d, n) = paired_means(&at_c0, front_lead)?;
-            let shifts = paired_means(&at_c0, |c| case_front_shift(c, study.shift))
-                .map(|(p, d, _)| format!("; front-based time shift {p:.3} s against {d:.3} s"))
+        .filter_map(|at_c0| {
+            let leads = paired_means(at_c0, front_lead)?;
+            let shifts = paired_means(at_c0, |c| case_front_shift(c, study.shift))
+                .map(|s| {
+                    format!(
+                        "; front-based time shift {:.3} s against {:.3} s",
+                        s.first, s.second
+                    )
+                })
                 .unwrap_or_default();
             let c0_text = at_c0[0]
                 .0
@@ -207,17 +70,18 @@ fn fronts_by_c0(study: &Study, pairs: &[(&Case, &Case)]) -> Vec<String> {
                 .unwrap_or_default();
             Some(format!(
                 "At c0 = {c0_text} ({}): the front is {}{shifts}. {}",
-                counted(n, "pair", "pairs"),
-                wall_leads(lead_p, lead_d),
-                front_verdict(lead_p, lead_d)
+                counted(leads.pairs, "pair", "pairs"),
+                wall_leads(leads),
+                verdict_sentence(FrontVerdict::of(leads.first, leads.second))
             ))
         })
         .collect()
 }
 
 /// `4.0 cm ahead of the experiment's with penalty walls and 1.0 cm behind
-/// it with DBC walls`, from the mean front leads (m).
-fn wall_leads(lead_p: f64, lead_d: f64) -> String {
+/// it with DBC walls`, from the mean front leads (m, penalty first).
+fn wall_leads(leads: PairedMeans) -> String {
+    let (lead_p, lead_d) = (leads.first, leads.second);
     format!(
         "{} {} the experiment's with penalty walls and {} {} it with DBC walls",
         cm(lead_p.abs()),
@@ -227,38 +91,24 @@ fn wall_leads(lead_p: f64, lead_d: f64) -> String {
     )
 }
 
-/// The verdict from the mean front leads (m) with penalty and DBC walls.
-fn front_verdict(lead_p: f64, lead_d: f64) -> &'static str {
-    if lead_p <= 0.0 {
-        "With penalty walls the front does not run ahead here, so there is no front-ahead tendency for DBC to remove."
-    } else if lead_d <= 0.0 && -lead_d > lead_p {
-        "DBC walls remove the front-ahead tendency, and overshoot: on average the DBC front lags the experiment's by more than the penalty front leads it."
-    } else if lead_d <= 0.0 {
-        "DBC walls remove the front-ahead tendency."
-    } else if lead_d < lead_p {
-        "DBC walls reduce the front-ahead tendency but do not remove it."
-    } else {
-        "DBC walls do not reduce the front-ahead tendency."
+/// The sentence of a verdict on the front-ahead tendency.
+fn verdict_sentence(verdict: FrontVerdict) -> &'static str {
+    match verdict {
+        FrontVerdict::NoLeadToRemove => {
+            "With penalty walls the front does not run ahead here, so there is no front-ahead tendency for DBC to remove."
+        }
+        FrontVerdict::RemovedWithOvershoot => {
+            "DBC walls remove the front-ahead tendency, and overshoot: on average the DBC front lags the experiment's by more than the penalty front leads it."
+        }
+        FrontVerdict::Removed => "DBC walls remove the front-ahead tendency.",
+        FrontVerdict::Reduced => "DBC walls reduce the front-ahead tendency but do not remove it.",
+        FrontVerdict::NotReduced => "DBC walls do not reduce the front-ahead tendency.",
     }
 }
 
 /// `1 pair`, `3 pairs`.
 fn counted(n: usize, one: &str, many: &str) -> String {
     format!("{n} {}", if n == 1 { one } else { many })
-}
-
-/// Is `case` a configuration of the paper's model: not the modern preset
-/// and without the density filters LS-DYNA lacked (no delta-SPH, no
-/// Shepard filter; the paper's section 5 names them as the missing cure)?
-/// Walls, viscosity, resolution and c0 may be any.
-fn is_paper_model(case: &Case) -> bool {
-    let unset_or = |name: &str, off: &[&str]| {
-        let v = case.param(name);
-        v.is_empty() || off.contains(&v.as_str())
-    };
-    case.param("preset") != "modern"
-        && unset_or("density_diffusion", &["none"])
-        && unset_or("shepard", &["0", "0.0"])
 }
 
 /// A mean error with its band, in percent: `12.1 % (band 11.0 to 17.8 %)`.
@@ -275,19 +125,10 @@ fn error_with_band(case: &Case) -> String {
     }
 }
 
-/// The best case of `cases` by mean error.
-fn best_of<'a>(cases: impl Iterator<Item = &'a Case>) -> Option<&'a Case> {
-    cases.filter(|c| c.mean_error().is_some()).min_by(|a, b| {
-        a.mean_error()
-            .unwrap_or(f64::INFINITY)
-            .total_cmp(&b.mean_error().unwrap_or(f64::INFINITY))
-    })
-}
-
 /// Does the modern preset beat every configuration of the paper? Each
-/// configuration of the paper's model ([`is_paper_model`]) counts with its
+/// configuration of the paper's model ([`is_paper_model`](super::analysis::is_paper_model)) counts with its
 /// best mean error over resolution.
-fn modern_answer(study: &Study) -> Vec<String> {
+pub(super) fn modern_answer(study: &Study) -> Vec<String> {
     let is_modern = |c: &&Case| c.param("preset") == "modern";
     let Some(modern) = best_of(study.cases.iter().filter(is_modern)) else {
         return vec![
@@ -340,43 +181,8 @@ fn modern_answer(study: &Study) -> Vec<String> {
     text
 }
 
-/// The best case over resolution of each configuration of the paper's model.
-fn configuration_bests(study: &Study) -> Vec<&Case> {
-    let labels = Configurations::new(study);
-    let paper: Vec<&Case> = study
-        .cases
-        .iter()
-        .filter(|c| is_paper_model(c) && c.mean_error().is_some())
-        .collect();
-    let mut configurations: Vec<String> = paper.iter().map(|c| labels.label(c)).collect();
-    configurations.sort();
-    configurations.dedup();
-    configurations
-        .iter()
-        .filter_map(|label| best_of(paper.iter().copied().filter(|c| labels.label(c) == *label)))
-        .collect()
-}
-
-/// How many of `bests` `modern` has a lower mean error than, and how many
-/// it is lower than beyond both error bands.
-fn beaten_by(modern: &Case, bests: &[&Case]) -> (usize, usize) {
-    let e = modern.mean_error().unwrap_or(f64::INFINITY);
-    let beaten = bests
-        .iter()
-        .filter(|c| e < c.mean_error().unwrap_or(f64::NEG_INFINITY))
-        .count();
-    let beyond_band = match modern.error_band() {
-        Some((_, high)) => bests
-            .iter()
-            .filter(|c| c.error_band().is_some_and(|(low, _)| high < low))
-            .count(),
-        None => 0,
-    };
-    (beaten, beyond_band)
-}
-
 /// How does the pressure noise change with c0, delta-SPH and Shepard?
-fn noise_answer(study: &Study) -> Vec<String> {
+pub(super) fn noise_answer(study: &Study) -> Vec<String> {
     let params = varying_noise_params(study);
     if !study.cases.iter().any(|c| case_noise(c).is_some()) {
         return vec![
@@ -398,37 +204,31 @@ fn noise_answer(study: &Study) -> Vec<String> {
         groups.join("; ")
     )];
     for param in params {
-        let values: Vec<String> = study
-            .axis(param)
-            .map(|a| a.values.iter().map(value_text).collect())
-            .unwrap_or_default();
-        let mut compared = false;
-        for (i, a) in values.iter().enumerate() {
-            for b in &values[i + 1..] {
-                let pairs = matched_pairs(study, param, a, b);
-                let Some((noise_a, noise_b, n)) = paired_means(&pairs, case_noise) else {
-                    continue;
-                };
-                compared = true;
-                let short = |v: &str| {
-                    short_value(
-                        &serde_json::from_str(v).unwrap_or(serde_json::Value::String(v.to_owned())),
-                    )
-                };
-                text.push(format!(
-                    "{param} = {} against {param} = {}: mean noise {:.0} Pa against {:.0} Pa over {} that differ only in {param}, a ratio of {:.2}.",
-                    short(b),
-                    short(a),
-                    noise_b,
-                    noise_a,
-                    counted(n, "pair", "pairs"),
-                    noise_b / noise_a
-                ));
-            }
-        }
-        if !compared {
+        let comparisons = noise_comparisons(study, param);
+        if comparisons.is_empty() {
             text.push(format!(
                 "{param}: not enough cases (no two finished cases with a probe differ only in {param})."
+            ));
+        }
+        for comparison in comparisons {
+            let short = |v: &str| {
+                short_value(
+                    &serde_json::from_str(v).unwrap_or(serde_json::Value::String(v.to_owned())),
+                )
+            };
+            let PairedMeans {
+                first: noise_a,
+                second: noise_b,
+                pairs,
+            } = comparison.noise;
+            text.push(format!(
+                "{param} = {} against {param} = {}: mean noise {:.0} Pa against {:.0} Pa over {} that differ only in {param}, a ratio of {:.2}.",
+                short(&comparison.b),
+                short(&comparison.a),
+                noise_b,
+                noise_a,
+                counted(pairs, "pair", "pairs"),
+                noise_b / noise_a
             ));
         }
     }
@@ -436,7 +236,7 @@ fn noise_answer(study: &Study) -> Vec<String> {
 }
 
 /// The best mean error of the study beside the paper's.
-fn best_answer(study: &Study) -> Vec<String> {
+pub(super) fn best_answer(study: &Study) -> Vec<String> {
     let Some(best) = study.best() else {
         return vec!["No finished case: not enough cases.".to_owned()];
     };
@@ -665,21 +465,5 @@ mod tests {
                 "diffusion none\nno Shepard"
             ]
         );
-    }
-
-    /// The simulated front x = 1 + 2 t_sim, sampled at t_exp = 0.2, 0.3,
-    /// 0.4 s with the shift 0.043 s (t_sim 0.157, 0.257, 0.357: x = 1.314,
-    /// 1.514, 1.714 m); the experiment's front is x = 1 + 2 (t_exp - 0.06):
-    /// 1.28, 1.48, 1.68 m. The first lies before the track (t_sim 0.14 s)
-    /// and is skipped; the others are reached at t_sim 0.24 and 0.34 s, lags
-    /// 0.06 s each: the best shift is 0.06 s.
-    #[test]
-    fn the_front_shift_is_the_lag_of_the_simulated_front() {
-        let t = [0.2, 0.3, 0.4];
-        let sim = t.map(|t| Some(1.0 + 2.0 * (t - 0.043)));
-        let exp = t.map(|t| Some(1.0 + 2.0 * (t - 0.06)));
-        let s = front_time_shift(&t, &sim, &exp, 0.043).unwrap();
-        assert!((s - 0.06).abs() < 1e-12, "{s}");
-        assert_eq!(front_time_shift(&t, &sim, &[None, None, None], 0.043), None);
     }
 }

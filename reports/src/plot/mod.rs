@@ -1,4 +1,4 @@
-//! The drawing mechanism every figure shares.
+//! Plot primitives: the drawing mechanism every figure shares.
 //!
 //! A [`Figure`] is a grid of [`Panel`]s under a title; a panel is an x-y
 //! chart of [`Layer`]s (lines, markers, shaded polygons), a grouped bar
