@@ -7,22 +7,10 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
 use std::time::{Duration, Instant, SystemTime};
 
-mod common;
-use common::table_without_wall_time;
-
-fn wetbed(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_wetbed"))
-        .args(args)
-        .output()
-        .expect("the wetbed binary runs")
-}
+use crate::support::{Run, stderr, stdout, table_without_wall_time, tiny_matrix, wetbed};
 
 fn stdout_lines(output: &Output) -> Vec<String> {
-    assert!(
-        output.status.success(),
-        "wetbed failed: {}",
-        String::from_utf8_lossy(&output.stderr)
-    );
+    assert!(output.status.success(), "wetbed failed: {}", stderr(output));
     String::from_utf8(output.stdout.clone())
         .unwrap()
         .lines()
@@ -33,10 +21,10 @@ fn stdout_lines(output: &Output) -> Vec<String> {
 fn dry_run(extra: &[&str]) -> Vec<String> {
     let mut args = vec!["study", "--matrix", "paper", "--dry-run"];
     args.extend_from_slice(extra);
-    let output = wetbed(&args);
+    let output = wetbed().args(&args).run();
     // Nothing but the ids on stdout; the cost table goes to stderr.
     let ids = stdout_lines(&output);
-    let costs = String::from_utf8_lossy(&output.stderr);
+    let costs = stderr(&output);
     assert!(
         costs.contains(&format!("\n{} cases, estimated CPU time ", ids.len())),
         "{costs}"
@@ -70,7 +58,9 @@ fn the_paper_matrix_has_144_unique_ids_and_res_4_has_36() {
 /// particle; physical c0: 597,613 steps).
 #[test]
 fn open_questions_lists_57_cases_with_their_costs() {
-    let output = wetbed(&["study", "--matrix", "open-questions", "--dry-run"]);
+    let output = wetbed()
+        .args(["study", "--matrix", "open-questions", "--dry-run"])
+        .run();
     let ids = stdout_lines(&output);
     assert_eq!(ids.len(), 57);
     for id in [
@@ -81,7 +71,7 @@ fn open_questions_lists_57_cases_with_their_costs() {
     ] {
         assert!(ids.contains(&id.to_string()), "{id}");
     }
-    let costs = String::from_utf8_lossy(&output.stderr);
+    let costs = stderr(&output);
     let line = costs
         .lines()
         .find(|l| l.starts_with("penalty_q1-1_res10_c1484 "))
@@ -89,14 +79,16 @@ fn open_questions_lists_57_cases_with_their_costs() {
     let fields: Vec<&str> = line.split_whitespace().collect();
     assert_eq!(fields[1..3], ["8210", "597613"], "{line}");
     assert!(costs.contains("57 cases, estimated CPU time"), "{costs}");
-    let modern = wetbed(&[
-        "study",
-        "--matrix",
-        "open-questions",
-        "--filter",
-        "model=modern",
-        "--dry-run",
-    ]);
+    let modern = wetbed()
+        .args([
+            "study",
+            "--matrix",
+            "open-questions",
+            "--filter",
+            "model=modern",
+            "--dry-run",
+        ])
+        .run();
     assert_eq!(
         stdout_lines(&modern),
         ["modern_res10", "modern_res4", "modern_res6"]
@@ -119,16 +111,18 @@ fn three_shards_cover_the_paper_matrix_exactly_once() {
 
 #[test]
 fn an_unknown_filter_key_is_bad_input_and_lists_the_axes() {
-    let out = wetbed(&[
-        "study",
-        "--matrix",
-        "paper",
-        "--filter",
-        "colour=red",
-        "--dry-run",
-    ]);
+    let out = wetbed()
+        .args([
+            "study",
+            "--matrix",
+            "paper",
+            "--filter",
+            "colour=red",
+            "--dry-run",
+        ])
+        .run();
     assert_eq!(out.status.code(), Some(2));
-    let err = String::from_utf8_lossy(&out.stderr);
+    let err = stderr(&out);
     assert!(
         err.contains("`colour` is not an axis of matrix `paper`; its axes are eos, q (q1, q2), res, wall_scale, h"),
         "{err}"
@@ -137,12 +131,14 @@ fn an_unknown_filter_key_is_bad_input_and_lists_the_axes() {
 
 #[test]
 fn a_study_without_out_or_with_a_bad_shard_is_bad_input() {
-    let out = wetbed(&["study", "--matrix", "quick"]);
+    let out = wetbed().args(["study", "--matrix", "quick"]).run();
     assert_eq!(out.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&out.stderr).contains("--out STUDY_DIR is needed"));
-    let out = wetbed(&["study", "--matrix", "quick", "--shard", "4/3", "--dry-run"]);
+    assert!(stderr(&out).contains("--out STUDY_DIR is needed"));
+    let out = wetbed()
+        .args(["study", "--matrix", "quick", "--shard", "4/3", "--dry-run"])
+        .run();
     assert_eq!(out.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&out.stderr).contains("1 <= K <= N"));
+    assert!(stderr(&out).contains("1 <= K <= N"));
 }
 
 #[test]
@@ -154,49 +150,26 @@ fn a_bad_matrix_file_names_file_and_line() {
         "[fixed]\nres = 4\n\n[[axis]]\nname = \"eos\"\nvalues = [\"water\"]\n",
     )
     .unwrap();
-    let out = wetbed(&["study", "--matrix", path.to_str().unwrap(), "--dry-run"]);
+    let out = wetbed()
+        .args(["study", "--matrix", path.to_str().unwrap(), "--dry-run"])
+        .run();
     assert_eq!(out.status.code(), Some(2));
-    let err = String::from_utf8_lossy(&out.stderr);
+    let err = stderr(&out);
     assert!(err.contains(&format!("{}:6:", path.display())), "{err}");
     assert!(err.contains("water"), "{err}");
 }
 
 #[test]
 fn list_names_the_built_in_matrices() {
-    let text = stdout_lines(&wetbed(&["study", "--list"])).join("\n");
+    let text = stdout_lines(&wetbed().args(["study", "--list"]).run()).join("\n");
     for name in ["paper ", "paper-d38", "quick", "open-questions"] {
         assert!(text.contains(name), "{text}");
     }
     assert!(text.contains(" 144 cases"), "{text}");
 }
 
-/// Four very coarse, short cases (a few seconds each): two EOS x two
-/// viscosity pairs at res 3, reduced c0, judged against Stoker at the two
-/// first SPHERIC times.
-const TINY_MATRIX: &str = r#"
-description = "kill-and-resume test"
-reference = "stoker:0.156,0.219"
-shift = 0.043
-
-[fixed]
-depth = 0.038
-res = 3
-c0 = 12.1
-t_end = 0.18
-dump_every = 0.0
-
-[[axis]]
-name = "eos"
-values = ["morris", "linear-polynomial"]
-
-[[axis]]
-name = "q"
-prefix = "q"
-values = [{ q1 = 0.1, q2 = 0.0 }, { q1 = 1.0, q2 = 1.0 }]
-"#;
-
 fn study_command(matrix: &Path, out: &Path) -> Command {
-    let mut cmd = Command::new(env!("CARGO_BIN_EXE_wetbed"));
+    let mut cmd = wetbed();
     cmd.args(["study", "--jobs", "1", "--json", "--matrix"])
         .arg(matrix)
         .arg("--out")
@@ -205,11 +178,7 @@ fn study_command(matrix: &Path, out: &Path) -> Command {
 }
 
 fn summary(output: &Output) -> serde_json::Value {
-    assert!(
-        output.status.success(),
-        "study failed: {}",
-        String::from_utf8_lossy(&output.stderr)
-    );
+    assert!(output.status.success(), "study failed: {}", stderr(output));
     serde_json::from_slice(&output.stdout).expect("--json prints JSON")
 }
 
@@ -242,7 +211,7 @@ fn finished_cases(out: &Path) -> Vec<(String, SystemTime, SystemTime)> {
 fn a_killed_study_resumes_without_recomputing_and_gives_the_same_table() {
     let dir = tempfile::tempdir().unwrap();
     let matrix = dir.path().join("tiny.toml");
-    std::fs::write(&matrix, TINY_MATRIX).unwrap();
+    std::fs::write(&matrix, tiny_matrix()).unwrap();
 
     // Uninterrupted.
     let whole = dir.path().join("whole");
@@ -315,12 +284,12 @@ fn a_killed_study_resumes_without_recomputing_and_gives_the_same_table() {
 fn a_dot_prefixed_matrix_is_refused_before_anything_runs() {
     let dir = tempfile::tempdir().unwrap();
     let matrix = dir.path().join("dot.toml");
-    let text = TINY_MATRIX.replace("name = \"eos\"\n", "name = \"eos\"\nprefix = \".\"\n");
+    let text = tiny_matrix().replace("name = \"eos\"\n", "name = \"eos\"\nprefix = \".\"\n");
     std::fs::write(&matrix, text).unwrap();
     let out = dir.path().join("study");
     let run = study_command(&matrix, &out).output().unwrap();
     assert_eq!(run.status.code(), Some(2));
-    let err = String::from_utf8_lossy(&run.stderr);
+    let err = stderr(&run);
     assert!(
         err.contains(
             "matrix `dot`: the case id `.morris_q0.1-0` cannot be a folder name \
@@ -340,10 +309,10 @@ fn a_dot_prefixed_matrix_is_refused_before_anything_runs() {
 fn no_case_folder_is_dropped_silently() {
     let dir = tempfile::tempdir().unwrap();
     let matrix = dir.path().join("tiny.toml");
-    std::fs::write(&matrix, TINY_MATRIX).unwrap();
+    std::fs::write(&matrix, tiny_matrix()).unwrap();
     let out = dir.path().join("study");
     let one_case = |json: bool| {
-        let mut cmd = Command::new(env!("CARGO_BIN_EXE_wetbed"));
+        let mut cmd = wetbed();
         cmd.args([
             "study",
             "--jobs",
@@ -369,7 +338,7 @@ fn no_case_folder_is_dropped_silently() {
     std::fs::create_dir_all(out.join("cases/morris_q1-1")).unwrap();
     let second = one_case(false);
     assert!(second.status.success());
-    let text = String::from_utf8_lossy(&second.stdout);
+    let text = stdout(&second);
     assert!(text.contains("study table (1 cases)"), "{text}");
     assert!(
         text.contains(
@@ -383,7 +352,7 @@ fn no_case_folder_is_dropped_silently() {
     std::fs::write(&metrics, "{\"mean_error\": 0.25,\n").unwrap();
     let third = one_case(false);
     assert_eq!(third.status.code(), Some(2));
-    let err = String::from_utf8_lossy(&third.stderr);
+    let err = stderr(&third);
     let last = err.lines().last().unwrap_or_default();
     assert!(
         last.starts_with(&format!("error: {}: line 2", metrics.display())),

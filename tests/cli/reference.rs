@@ -1,38 +1,24 @@
 //! `wetbed reference`: the command line as scripts see it (output formats,
 //! exit codes), run from a directory without any data files.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::path::PathBuf;
+use std::process::Output;
 
-use serde_json::Value;
+use crate::support::{Run, json_stdout, repo_file, stderr, stdout, wetbed};
 
 /// Runs `wetbed reference ARGS` in an empty temporary directory.
 fn reference(args: &[&str]) -> Output {
     let cwd = tempfile::tempdir().unwrap();
-    Command::new(env!("CARGO_BIN_EXE_wetbed"))
+    wetbed()
         .arg("reference")
         .args(args)
         .current_dir(cwd.path())
-        .output()
-        .unwrap()
-}
-
-fn stdout(output: &Output) -> String {
-    String::from_utf8(output.stdout.clone()).unwrap()
-}
-
-fn stderr(output: &Output) -> String {
-    String::from_utf8(output.stderr.clone()).unwrap()
-}
-
-fn json(output: &Output) -> Value {
-    assert!(output.status.success(), "{}", stderr(output));
-    serde_json::from_slice(&output.stdout).unwrap()
+        .run()
 }
 
 /// The shipped archive files, d38_1.dat .. d38_8.dat.
 fn shipped_files() -> Vec<PathBuf> {
-    let folder = Path::new(env!("CARGO_MANIFEST_DIR")).join("reference/data/spheric-test5");
+    let folder = repo_file("reference/data/spheric-test5");
     (1..=8)
         .map(|k| folder.join(format!("d38_{k}.dat")))
         .collect()
@@ -43,7 +29,7 @@ fn stoker_json_is_one_object_with_the_contract_keys() {
     let out = reference(&[
         "stoker", "--hl", "0.15", "--hr", "0.018", "--t", "0.3", "--json",
     ]);
-    let value = json(&out);
+    let value = json_stdout(&out);
     let object = value.as_object().unwrap();
     let keys: Vec<&str> = object.keys().map(String::as_str).collect();
     let mut expected = ["c_m", "h_m", "u_m", "bore_speed", "x_a", "x_b", "x_c"];
@@ -118,7 +104,7 @@ fn verify_says_modified_after_one_digit_and_unknown_for_other_files() {
     );
     assert_eq!(stdout(&out), expected);
     // A folder stands for its files, in name order; --json gives the same.
-    let value = json(&reference(&[
+    let value = json_stdout(&reference(&[
         "verify",
         "--json",
         dir.path().to_str().unwrap(),
@@ -157,7 +143,7 @@ fn verify_reports_unreadable_files_and_exits_2_after_the_others() {
 
 #[test]
 fn show_d38_works_from_any_directory_with_the_archive_point_counts() {
-    let value = json(&reference(&["show", "spheric-d38", "--json"]));
+    let value = json_stdout(&reference(&["show", "spheric-d38", "--json"]));
     assert_eq!(value["depth"], 0.038);
     assert_eq!(value["tank_depth"], 0.15);
     let profiles = value["profiles"].as_array().unwrap();
@@ -194,7 +180,7 @@ fn show_text_has_a_line_per_profile_and_the_front_speed() {
 
 #[test]
 fn show_stoker_takes_times_and_a_depth() {
-    let value = json(&reference(&[
+    let value = json_stdout(&reference(&[
         "show",
         "stoker:0.2,0.3",
         "--depth",
@@ -223,7 +209,7 @@ fn unknown_names_and_wrong_depths_exit_2_with_what_was_expected() {
 
 #[test]
 fn list_names_the_built_in_references() {
-    let value = json(&reference(&["list", "--json"]));
+    let value = json_stdout(&reference(&["list", "--json"]));
     let names: Vec<&str> = value
         .as_array()
         .unwrap()

@@ -1,4 +1,4 @@
-//! A blow-up inside a study (issue 7, item 4): a deliberately unstable
+//! A blow-up inside a study: a deliberately unstable
 //! case is recorded as failed with its reason (step, time, particle,
 //! cause) in the study table and in its study-case.json, keeps its dumps,
 //! does not stop the other case, and the report shows it as failed: a
@@ -12,8 +12,7 @@
 //! run stops at step 67, t = 0.087 s (measured). A CFL of 5 would be the
 //! other classic, but the case check refuses CFL > 1 as bad input.
 
-use std::path::Path;
-use std::process::Command;
+use crate::support::{Run, json_file, wetbed};
 
 const MATRIX: &str = r#"
 description = "one stable case, one that blows up"
@@ -33,24 +32,6 @@ prefix = "c"
 values = [12.1, 3.0]
 "#;
 
-fn wetbed(args: &[&str], dir: &Path) -> std::process::Output {
-    let out = Command::new(env!("CARGO_BIN_EXE_wetbed"))
-        .args(args)
-        .current_dir(dir)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "wetbed {args:?}: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    out
-}
-
-fn json(path: &Path) -> serde_json::Value {
-    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
-}
-
 /// The reason names the step, the time, the particle and the cause.
 fn assert_names_step_time_particle_cause(reason: &str) {
     for part in [
@@ -67,8 +48,8 @@ fn assert_names_step_time_particle_cause(reason: &str) {
 fn a_blown_up_case_is_failed_in_table_record_and_report_and_the_other_finishes() {
     let tmp = tempfile::tempdir().unwrap();
     std::fs::write(tmp.path().join("matrix.toml"), MATRIX).unwrap();
-    let out = wetbed(
-        &[
+    let out = wetbed()
+        .args([
             "study",
             "--jobs",
             "1",
@@ -77,9 +58,9 @@ fn a_blown_up_case_is_failed_in_table_record_and_report_and_the_other_finishes()
             "matrix.toml",
             "--out",
             "s",
-        ],
-        tmp.path(),
-    );
+        ])
+        .current_dir(tmp.path())
+        .run_ok();
     let summary: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(summary["ran"], 2, "{summary}");
     assert_eq!(summary["failed"], 1, "{summary}");
@@ -87,10 +68,10 @@ fn a_blown_up_case_is_failed_in_table_record_and_report_and_the_other_finishes()
     let study = tmp.path().join("s");
 
     // The record and the run directory of the failed case.
-    let record = json(&study.join("cases/c3/study-case.json"));
+    let record = json_file(&study.join("cases/c3/study-case.json"));
     assert_eq!(record["status"], "failed");
     assert_names_step_time_particle_cause(record["failure"].as_str().unwrap());
-    let run = json(&study.join("cases/c3/run.json"));
+    let run = json_file(&study.join("cases/c3/run.json"));
     assert_eq!(run["status"], "failed");
     assert!(study.join("cases/c3/dumps/00000.parquet").is_file());
 
@@ -107,12 +88,15 @@ fn a_blown_up_case_is_failed_in_table_record_and_report_and_the_other_finishes()
     assert!(good.mean_error.is_some_and(|e| e > 0.0 && e < 1.0));
 
     // The report: a failed row and section, and a missing bar in Figure 9.
-    wetbed(&["report", "s"], tmp.path());
+    wetbed()
+        .args(["report", "s"])
+        .current_dir(tmp.path())
+        .run_ok();
     let html = std::fs::read_to_string(study.join("report/index.html")).unwrap();
     assert!(html.contains("1 failed"), "the summary counts it");
     assert!(html.contains("<tr class=\"failed\">"), "no failed row");
     assert!(html.contains("Failed: run: blow-up at step "), "no reason");
-    let figures = json(&study.join("report/figures.json"));
+    let figures = json_file(&study.join("report/figures.json"));
     let by_c0 = figures["figure9"]
         .as_array()
         .unwrap()

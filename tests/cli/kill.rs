@@ -1,4 +1,4 @@
-//! Killed runs and studies (issue 7, item 3): `wetbed run --checkpoint-every`
+//! Killed runs and studies: `wetbed run --checkpoint-every`
 //! and `wetbed study` are killed with SIGKILL at 20 pseudo-random moments
 //! each (a fixed seed, so a failure replays) and started again after every
 //! kill. After each kill every file they left must be whole: each run.json,
@@ -17,8 +17,7 @@ use std::time::{Duration, Instant};
 
 use polars::prelude::*;
 
-mod common;
-use common::{files_under, table_without_wall_time};
+use crate::support::{D38_RES4, files_under, table_without_wall_time, tiny_matrix_of, wetbed};
 
 /// Kills per scenario.
 const KILLS: usize = 20;
@@ -44,8 +43,9 @@ impl Moments {
     }
 }
 
-fn wetbed() -> Command {
-    let mut cmd = Command::new(env!("CARGO_BIN_EXE_wetbed"));
+/// The binary with its output thrown away (the killers run it often).
+fn quiet_wetbed() -> Command {
+    let mut cmd = wetbed();
     cmd.stdout(Stdio::null()).stderr(Stdio::null());
     cmd
 }
@@ -140,20 +140,10 @@ fn temporary_files(dir: &Path) -> Vec<PathBuf> {
         .collect()
 }
 
-/// res 4 at d = 38 mm (1,314 particles), reduced c0, leap-frog with a
-/// dynamic h (every state field matters), 11 dumps, a checkpoint every
-/// 0.01 s: under a second uninterrupted.
+/// The d = 38 mm res-4 case, leap-frog with a dynamic h (every state
+/// field matters), 11 dumps, a checkpoint every 0.01 s: under a second
+/// uninterrupted.
 const RUN_FLAGS: &[&str] = &[
-    "run",
-    "--quiet",
-    "--depth",
-    "0.038",
-    "--res",
-    "4",
-    "--eos",
-    "morris",
-    "--c0",
-    "12.1",
     "--integrator",
     "leapfrog",
     "--h",
@@ -167,8 +157,12 @@ const RUN_FLAGS: &[&str] = &[
 ];
 
 fn fresh_run(out: &Path) -> Command {
-    let mut cmd = wetbed();
-    cmd.args(RUN_FLAGS).arg("--out").arg(out);
+    let mut cmd = quiet_wetbed();
+    cmd.args(["run", "--quiet"])
+        .args(D38_RES4)
+        .args(RUN_FLAGS)
+        .arg("--out")
+        .arg(out);
     cmd
 }
 
@@ -176,7 +170,7 @@ fn fresh_run(out: &Path) -> Command {
 /// original command before that.
 fn rerun(out: &Path) -> Command {
     if out.join("run.json").is_file() {
-        let mut cmd = wetbed();
+        let mut cmd = quiet_wetbed();
         cmd.args(["run", "--quiet", "--resume"]).arg(out);
         cmd
     } else {
@@ -250,34 +244,15 @@ fn manifest_finished(dir: &Path) -> bool {
         .is_some_and(|m| m.status == wetbed_solver::RunStatus::Finished)
 }
 
-/// Four tiny cases (res 3, reduced c0, 0.12 s, a checkpoint every 0.01 s so
-/// that a rerun goes on with the case it was killed in), judged against
-/// Stoker at one time: about 2 s for the whole study.
-const TINY_MATRIX: &str = r#"
-description = "killed 20 times"
-reference = "stoker:0.156"
-shift = 0.043
-
-[fixed]
-depth = 0.038
-res = 3
-c0 = 12.1
-t_end = 0.12
-dump_every = 0.0
-checkpoint_every = 0.01
-
-[[axis]]
-name = "eos"
-values = ["morris", "linear-polynomial"]
-
-[[axis]]
-name = "q"
-prefix = "q"
-values = [{ q1 = 0.1, q2 = 0.0 }, { q1 = 1.0, q2 = 1.0 }]
-"#;
+/// The tiny matrix shortened to 0.12 s with a checkpoint every 0.01 s
+/// (so that a rerun goes on with the case it was killed in), judged
+/// against Stoker at one time: about 2 s for the whole study.
+fn killable_matrix() -> String {
+    tiny_matrix_of("0.156", 0.12, "checkpoint_every = 0.01\n")
+}
 
 fn study(matrix: &Path, out: &Path) -> Command {
-    let mut cmd = wetbed();
+    let mut cmd = quiet_wetbed();
     cmd.args(["study", "--jobs", "2", "--matrix"])
         .arg(matrix)
         .arg("--out")
@@ -300,7 +275,7 @@ fn a_study_killed_20_times_finishes_with_the_table_of_an_uninterrupted_one() {
     let _alone = one_at_a_time();
     let tmp = tempfile::tempdir().unwrap();
     let matrix = tmp.path().join("tiny.toml");
-    std::fs::write(&matrix, TINY_MATRIX).unwrap();
+    std::fs::write(&matrix, killable_matrix()).unwrap();
     let whole = tmp.path().join("whole");
     let span = run_to_end(&mut study(&matrix, &whole));
     let killed = tmp.path().join("killed");
@@ -345,7 +320,7 @@ fn a_study_case_killed_after_its_checkpoint_is_resumed() {
     let _alone = one_at_a_time();
     let tmp = tempfile::tempdir().unwrap();
     let matrix = tmp.path().join("tiny.toml");
-    std::fs::write(&matrix, TINY_MATRIX).unwrap();
+    std::fs::write(&matrix, killable_matrix()).unwrap();
     let one = |out: &Path| {
         let mut cmd = study(&matrix, out);
         cmd.args(["--filter", "eos=morris,q=q0.1-0", "--json"]);

@@ -1,4 +1,4 @@
-//! Determinism (issue 7, item 5): the same case run and post-processed
+//! Determinism: the same case run and post-processed
 //! twice on 2 threads and once on 1 thread (RAYON_NUM_THREADS) gives the
 //! same bytes in every dump and every post-processing output, the same
 //! metrics (mean error and per-time errors, bit for bit) and the same
@@ -8,66 +8,39 @@
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-/// d = 38 mm at res 4 (1,314 particles), reduced c0, dumps at the eight
-/// SPHERIC times minus the 0.043 s shift: about 2 s per run, 1 s per post.
-const RUN: &[&str] = &[
-    "run",
-    "--quiet",
-    "--depth",
-    "0.038",
-    "--res",
-    "4",
-    "--eos",
-    "morris",
-    "--c0",
-    "12.1",
-    "--t-end",
-    "0.55",
-    "--dump-every",
-    "0",
-    "--at",
-    "0.113,0.176,0.238,0.3,0.363,0.425,0.488,0.55",
-];
+use crate::support::{D38_RES4, Run, SPHERIC_TIMES_SHIFTED, files_under, wetbed};
 
-fn wetbed(threads: usize, args: &[&str], dir: &Path) {
-    let out = Command::new(env!("CARGO_BIN_EXE_wetbed"))
-        .args(args)
-        .arg(dir)
-        .env("RAYON_NUM_THREADS", threads.to_string())
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "wetbed {args:?}: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-}
-
-/// Runs and post-processes the case in `dir` on `threads` threads.
+/// Runs and post-processes the d = 38 mm res-4 case (1,314 particles,
+/// reduced c0, dumps at the eight SPHERIC times minus the 0.043 s shift:
+/// about 2 s per run, 1 s per post) in `dir` on `threads` threads.
 fn run_and_post(threads: usize, dir: &Path) {
-    let mut run = RUN.to_vec();
-    run.push("--out");
-    wetbed(threads, &run, dir);
-    wetbed(threads, &["post", "--reference", "spheric-d38"], dir);
+    let on_threads = |cmd: &mut Command| {
+        cmd.env("RAYON_NUM_THREADS", threads.to_string()).run_ok();
+    };
+    on_threads(
+        wetbed()
+            .args(["run", "--quiet"])
+            .args(D38_RES4)
+            .args(["--t-end", "0.55", "--dump-every", "0"])
+            .args(["--at", SPHERIC_TIMES_SHIFTED, "--out"])
+            .arg(dir),
+    );
+    on_threads(
+        wetbed()
+            .args(["post", "--reference", "spheric-d38"])
+            .arg(dir),
+    );
 }
 
 /// Every file under `dir` (relative paths, sorted) with its bytes.
 fn files(dir: &Path) -> Vec<(PathBuf, Vec<u8>)> {
-    let mut out = Vec::new();
-    let mut stack = vec![dir.to_path_buf()];
-    while let Some(d) = stack.pop() {
-        for entry in std::fs::read_dir(&d).unwrap() {
-            let path = entry.unwrap().path();
-            if path.is_dir() {
-                stack.push(path);
-            } else {
-                let bytes = std::fs::read(&path).unwrap();
-                out.push((path.strip_prefix(dir).unwrap().to_path_buf(), bytes));
-            }
-        }
-    }
-    out.sort();
-    out
+    files_under(dir)
+        .into_iter()
+        .map(|path| {
+            let bytes = std::fs::read(&path).unwrap();
+            (path.strip_prefix(dir).unwrap().to_path_buf(), bytes)
+        })
+        .collect()
 }
 
 /// run.json without the wall time (the one value that may differ).

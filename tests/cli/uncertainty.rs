@@ -2,70 +2,31 @@
 //! mean error stays what it was before the error band was added, and the
 //! band (errors against the profile moved by -0.7 cm and +0.7 cm) brackets it.
 
-use std::path::Path;
-use std::process::Command;
-
-fn wetbed_output(args: &[&str], paths: &[&Path]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_wetbed"))
-        .args(args)
-        .args(paths)
-        .output()
-        .expect("the wetbed binary runs")
-}
-
-fn wetbed(args: &[&str], paths: &[&Path]) {
-    let out = wetbed_output(args, paths);
-    assert!(
-        out.status.success(),
-        "wetbed {args:?} failed: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-}
-
-fn metrics(post: &Path) -> serde_json::Value {
-    let text = std::fs::read_to_string(post.join("metrics.json")).expect("post wrote metrics.json");
-    serde_json::from_str(&text).unwrap()
-}
+use crate::support::{D38_RES4, Run, SPHERIC_TIMES_SHIFTED, metrics, stderr, wetbed};
 
 #[test]
 fn the_d38_mean_error_is_unchanged_and_its_band_brackets_it() {
     let tmp = tempfile::tempdir().unwrap();
     let run = tmp.path().join("d38");
-    wetbed(
-        &[
-            "run",
-            "--depth",
-            "0.038",
-            "--res",
-            "4",
-            "--eos",
-            "morris",
-            "--q1",
-            "0.1",
-            "--q2",
-            "0",
-            "--c0",
-            "12.1",
-            "--t-end",
-            "0.55",
-            "--at",
-            "0.113,0.176,0.238,0.3,0.363,0.425,0.488,0.55",
-            "--out",
-        ],
-        &[&run],
-    );
+    wetbed()
+        .arg("run")
+        .args(D38_RES4)
+        .args(["--q1", "0.1", "--q2", "0", "--t-end", "0.55"])
+        .args(["--at", SPHERIC_TIMES_SHIFTED, "--out"])
+        .arg(&run)
+        .run_ok();
     let post = run.join("post");
-    wetbed(
-        &[
+    wetbed()
+        .args([
             "post",
             "--reference",
             "spheric-d38",
             "--shift",
             "0.043",
             "--out",
-        ],
-        &[&post, &run],
-    );
+        ])
+        .args([&post, &run])
+        .run_ok();
     let text = std::fs::read_to_string(post.join("metrics.json")).expect("post wrote metrics.json");
     let m: serde_json::Value = serde_json::from_str(&text).unwrap();
     // The value of the calibrated metric on the tank filled to H (bit for
@@ -97,10 +58,10 @@ fn the_d38_mean_error_is_unchanged_and_its_band_brackets_it() {
     // offset widens the band, 0 closes it; a negative one is bad input.
     let post_with = |offset: &str| {
         let out = tmp.path().join(format!("post-{offset}"));
-        wetbed(
-            &["post", "--profile-offset", offset, "--out"],
-            &[&out, &run],
-        );
+        wetbed()
+            .args(["post", "--profile-offset", offset, "--out"])
+            .args([&out, &run])
+            .run_ok();
         metrics(&out)
     };
     let wide = post_with("0.014");
@@ -110,11 +71,11 @@ fn the_d38_mean_error_is_unchanged_and_its_band_brackets_it() {
     let none = post_with("0");
     assert_eq!(none["mean_error_low"].as_f64(), Some(mean));
     assert_eq!(none["mean_error_high"].as_f64(), Some(mean));
-    let bad = wetbed_output(
-        &["post", "--profile-offset=-0.01", "--out"],
-        &[&tmp.path().join("bad"), &run],
-    );
+    let bad = wetbed()
+        .args(["post", "--profile-offset=-0.01", "--out"])
+        .args([&tmp.path().join("bad"), &run])
+        .run();
     assert_eq!(bad.status.code(), Some(2));
-    let stderr = String::from_utf8_lossy(&bad.stderr);
+    let stderr = stderr(&bad);
     assert!(stderr.contains("profile offset"), "{stderr}");
 }

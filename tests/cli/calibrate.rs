@@ -1,23 +1,7 @@
 //! `wetbed calibrate`: the metric's floor, by its own route and by the
 //! route of any foreign dump (`wetbed post --format csv`), and its bad input.
 
-use std::process::{Command, Output};
-
-fn wetbed(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_wetbed"))
-        .args(args)
-        .output()
-        .unwrap()
-}
-
-fn json(out: &Output) -> serde_json::Value {
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).unwrap()
-}
+use crate::support::{Run, json_stdout, stderr, wetbed};
 
 /// The floor of spheric-d38 at the coarse d0 = 9.5 mm (res 4) stays under
 /// the 4 % sampling limit of a staircase of d0 x d0 cells (the surface is
@@ -28,16 +12,20 @@ fn json(out: &Output) -> serde_json::Value {
 fn the_floor_is_below_the_staircase_and_the_same_by_the_foreign_route() {
     let dir = tempfile::tempdir().unwrap();
     let dumps = dir.path().join("floor");
-    let floors = json(&wetbed(&[
-        "calibrate",
-        "--d0",
-        "0.0095",
-        "--jitter",
-        "0",
-        "--json",
-        "--write-dumps",
-        dumps.to_str().unwrap(),
-    ]));
+    let floors = json_stdout(
+        &wetbed()
+            .args([
+                "calibrate",
+                "--d0",
+                "0.0095",
+                "--jitter",
+                "0",
+                "--json",
+                "--write-dumps",
+                dumps.to_str().unwrap(),
+            ])
+            .run(),
+    );
     let floor = &floors[0];
     let mean = floor["mean_error"].as_f64().unwrap();
     let staircase = floor["staircase"]["mean_error"].as_f64().unwrap();
@@ -48,27 +36,25 @@ fn the_floor_is_below_the_staircase_and_the_same_by_the_foreign_route() {
     let lattice = dumps.join("d0-0.0095-jitter-0");
     let times = lattice.join("times.txt");
     let post = dir.path().join("post");
-    let out = wetbed(&[
-        "post",
-        lattice.to_str().unwrap(),
-        "--format",
-        "csv",
-        "--times",
-        times.to_str().unwrap(),
-        "--tank",
-        "0,2",
-        "--dp",
-        "0.0095",
-        "--shift",
-        "0.043",
-        "--out",
-        post.to_str().unwrap(),
-    ]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    let out = wetbed()
+        .args([
+            "post",
+            lattice.to_str().unwrap(),
+            "--format",
+            "csv",
+            "--times",
+            times.to_str().unwrap(),
+            "--tank",
+            "0,2",
+            "--dp",
+            "0.0095",
+            "--shift",
+            "0.043",
+            "--out",
+            post.to_str().unwrap(),
+        ])
+        .run();
+    assert!(out.status.success(), "{}", stderr(&out));
     let metrics: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(post.join("metrics.json")).unwrap()).unwrap();
     let foreign = metrics["mean_error"].as_f64().unwrap();
@@ -83,16 +69,20 @@ fn the_floor_is_below_the_staircase_and_the_same_by_the_foreign_route() {
 #[test]
 fn a_jittered_floor_is_repeatable() {
     let run = || {
-        json(&wetbed(&[
-            "calibrate",
-            "--d0",
-            "0.0095",
-            "--jitter",
-            "0.2",
-            "--seed",
-            "7",
-            "--json",
-        ]))
+        json_stdout(
+            &wetbed()
+                .args([
+                    "calibrate",
+                    "--d0",
+                    "0.0095",
+                    "--jitter",
+                    "0.2",
+                    "--seed",
+                    "7",
+                    "--json",
+                ])
+                .run(),
+        )
     };
     let (a, b) = (run(), run());
     assert_eq!(a, b);
@@ -109,18 +99,20 @@ fn bad_spacings_and_jitters_are_refused() {
         ["calibrate", "--d0", "0.0095", "--jitter", "0.7"],
         ["calibrate", "--d0", "NaN", "--jitter", "0"],
     ] {
-        let out = wetbed(&args);
-        let err = String::from_utf8_lossy(&out.stderr);
+        let out = wetbed().args(args).run();
+        let err = stderr(&out);
         assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
         assert_eq!(err.trim_end().lines().count(), 1, "{args:?}: {err}");
     }
-    let out = wetbed(&[
-        "calibrate",
-        "--d0",
-        "0.0095",
-        "--reference",
-        "/no/such/file.dat",
-    ]);
+    let out = wetbed()
+        .args([
+            "calibrate",
+            "--d0",
+            "0.0095",
+            "--reference",
+            "/no/such/file.dat",
+        ])
+        .run();
     assert_eq!(out.status.code(), Some(2));
 }
 
@@ -132,7 +124,7 @@ fn bad_spacings_and_jitters_are_refused() {
 fn a_closed_pipe_ends_the_command_quietly() {
     use std::os::unix::process::ExitStatusExt;
     use std::process::Stdio;
-    let mut child = Command::new(env!("CARGO_BIN_EXE_wetbed"))
+    let mut child = wetbed()
         .args(["calibrate", "--d0", "0.0095", "--jitter", "0"])
         .stdout(Stdio::piped())
         .stderr(Stdio::piped())
@@ -140,7 +132,7 @@ fn a_closed_pipe_ends_the_command_quietly() {
         .unwrap();
     drop(child.stdout.take());
     let out = child.wait_with_output().unwrap();
-    let err = String::from_utf8_lossy(&out.stderr);
+    let err = stderr(&out);
     assert!(!err.contains("panicked"), "{err}");
     assert_eq!(
         out.status.signal(),

@@ -2,11 +2,7 @@
 //! dumps, the viscosity convention and tank fill flags, a bad flag value and
 //! an unsupported wall model.
 
-use std::process::Command;
-
-fn wetbed() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_wetbed"))
-}
+use crate::support::{Run, stderr, wetbed};
 
 #[test]
 fn run_writes_run_json_and_dumps_at_the_exact_times() {
@@ -81,10 +77,9 @@ fn q_convention_and_tank_fill_reach_the_case() {
         let output = wetbed()
             .args(["run", "--quiet", "--depth", "0.038", flag, value, "--out"])
             .arg(dir.path().join("bad"))
-            .output()
-            .unwrap();
+            .run();
         assert_eq!(output.status.code(), Some(2), "{flag} {value}");
-        let stderr = String::from_utf8_lossy(&output.stderr);
+        let stderr = stderr(&output);
         assert!(stderr.contains(named), "{flag} {value}: {stderr}");
     }
 }
@@ -95,16 +90,14 @@ fn bad_input_exits_2_with_a_message() {
     let output = wetbed()
         .args(["run", "--quiet", "--cfl", "3", "--out"])
         .arg(dir.path())
-        .output()
-        .unwrap();
+        .run();
     assert_eq!(output.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&output.stderr).contains("cfl"));
-    // An unknown model names the ones there are (DBC walls exist since issue 6).
+    assert!(stderr(&output).contains("cfl"));
+    // An unknown model names the ones there are.
     let output = wetbed()
         .args(["run", "--quiet", "--kernel", "quintic", "--out"])
         .arg(dir.path())
-        .output()
-        .unwrap();
+        .run();
     assert_eq!(output.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&output.stderr).contains("wendland-c2"));
+    assert!(stderr(&output).contains("wendland-c2"));
 }

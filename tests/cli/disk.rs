@@ -1,10 +1,10 @@
-//! Disk room (issue 7, item 6): `wetbed study` estimates what its
+//! Disk room: `wetbed study` estimates what its
 //! unfinished cases will write and refuses to start, with the estimate and
 //! exit code 2, when the output disk has less room than that plus 10 %;
 //! `--dry-run` prints the estimate. The free space is faked with
 //! `WETBED_FAKE_FREE_BYTES` (src/study/disk.rs, README "Reliability").
 //!
-//! The estimate of the matrix below, by hand: each case dumps at t = 0, at
+//! The estimate of the tiny matrix (`support::tiny_matrix`), by hand: each case dumps at t = 0, at
 //! the two reference times minus the shift (0.113, 0.176 s) and at t_end
 //! 0.18 s, 4 dumps of 739 particles (the tank and channel water of
 //! d = 38 mm at res 3) at 69 B per row, plus 64 KiB of small files:
@@ -15,35 +15,15 @@
 //! 23.2 MB with the margin.
 
 use std::path::Path;
-use std::process::{Command, Output};
+use std::process::Output;
 
-const MATRIX: &str = r#"
-description = "disk estimate"
-reference = "stoker:0.156,0.219"
-shift = 0.043
-
-[fixed]
-depth = 0.038
-res = 3
-c0 = 12.1
-t_end = 0.18
-dump_every = 0.0
-
-[[axis]]
-name = "eos"
-values = ["morris", "linear-polynomial"]
-
-[[axis]]
-name = "q"
-prefix = "q"
-values = [{ q1 = 0.1, q2 = 0.0 }, { q1 = 1.0, q2 = 1.0 }]
-"#;
+use crate::support::{Run, stderr, tiny_matrix, wetbed};
 
 /// One case of the four.
 const ONE_CASE: &str = "eos=morris,q=q0.1-0";
 
 fn study(dir: &Path, free: Option<u64>, extra: &[&str]) -> Output {
-    let mut cmd = Command::new(env!("CARGO_BIN_EXE_wetbed"));
+    let mut cmd = wetbed();
     cmd.current_dir(dir)
         .args([
             "study",
@@ -59,17 +39,13 @@ fn study(dir: &Path, free: Option<u64>, extra: &[&str]) -> Output {
     if let Some(bytes) = free {
         cmd.env("WETBED_FAKE_FREE_BYTES", bytes.to_string());
     }
-    cmd.output().unwrap()
+    cmd.run()
 }
 
 fn setup() -> tempfile::TempDir {
     let tmp = tempfile::tempdir().unwrap();
-    std::fs::write(tmp.path().join("matrix.toml"), MATRIX).unwrap();
+    std::fs::write(tmp.path().join("matrix.toml"), tiny_matrix()).unwrap();
     tmp
-}
-
-fn stderr(out: &Output) -> String {
-    String::from_utf8_lossy(&out.stderr).into_owned()
 }
 
 #[test]
@@ -130,13 +106,12 @@ fn the_margin_is_exact_and_complete_cases_need_nothing() {
 #[test]
 fn a_malformed_fake_is_bad_input() {
     let tmp = setup();
-    let mut cmd = Command::new(env!("CARGO_BIN_EXE_wetbed"));
+    let mut cmd = wetbed();
     let out = cmd
         .current_dir(tmp.path())
         .args(["study", "--matrix", "matrix.toml", "--out", "s"])
         .env("WETBED_FAKE_FREE_BYTES", "lots")
-        .output()
-        .unwrap();
+        .run();
     assert_eq!(out.status.code(), Some(2));
     assert!(
         stderr(&out)

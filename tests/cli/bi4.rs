@@ -4,23 +4,10 @@
 //! own tests (every bad input, both routes equal) are in
 //! `postproc/tests/bi4.rs`.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::path::Path;
+use std::process::Output;
 
-fn wetbed() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_wetbed"))
-}
-
-fn bi4_fixture() -> PathBuf {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../shared/fixtures/dualsphysics-5.0-d38-dp0.0063/bi4");
-    assert!(
-        dir.is_dir(),
-        "{}: the shared fixtures must be beside the repository (../shared/fixtures/)",
-        dir.display()
-    );
-    dir
-}
+use crate::support::{Run, assert_bad_input, bi4_fixture, metrics, wetbed};
 
 /// Posts `dir` against Stoker profiles 0.043 s after the fixture's frames
 /// (at 0.100022, 0.200026 and 0.300044 s), shift 0.043 s.
@@ -40,8 +27,7 @@ fn post(dir: &Path, out: &Path) -> Output {
         ])
         .arg(out)
         .arg(dir)
-        .output()
-        .unwrap()
+        .run()
 }
 
 /// The frames' own times and the head's Dp reach metrics.json.
@@ -49,13 +35,8 @@ fn post(dir: &Path, out: &Path) -> Output {
 fn post_reads_a_dualsphysics_output_folder() {
     let out = tempfile::tempdir().unwrap();
     let output = post(&bi4_fixture(), out.path());
-    assert!(
-        output.status.success(),
-        "{}",
-        String::from_utf8_lossy(&output.stderr)
-    );
-    let text = std::fs::read_to_string(out.path().join("metrics.json")).unwrap();
-    let metrics: serde_json::Value = serde_json::from_str(&text).unwrap();
+    crate::support::assert_success(&output);
+    let metrics = metrics(out.path());
     assert_eq!(metrics["d0"], 0.0063);
     let t_sim: Vec<f64> = metrics["per_time"]
         .as_array()
@@ -81,15 +62,6 @@ fn a_truncated_frame_exits_2_with_one_line() {
     std::fs::write(&frame, &bytes[..bytes.len() / 2]).unwrap();
     let out = dir.path().join("post");
     let output = post(dir.path(), &out);
-    let stderr = String::from_utf8_lossy(&output.stderr);
-    assert_eq!(output.status.code(), Some(2), "{stderr}");
-    assert!(!stderr.contains("panicked"), "{stderr}");
-    assert_eq!(
-        stderr.trim_end().lines().count(),
-        1,
-        "not one line:\n{stderr}"
-    );
-    assert!(stderr.contains(&frame.display().to_string()), "{stderr}");
-    assert!(stderr.contains("truncated file"), "{stderr}");
+    assert_bad_input(&output, &frame, Some("truncated file"));
     assert!(!out.exists(), "output written for a bad input");
 }

@@ -1,16 +1,11 @@
 //! `wetbed post` and `wetbed bench post` from the command line.
 
-use std::path::{Path, PathBuf};
-use std::process::Command;
+use std::path::PathBuf;
 
-fn wetbed() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_wetbed"))
-}
+use crate::support::{Run, repo_file, stderr, wetbed};
 
 fn fixture(rel: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("postproc/tests/fixtures")
-        .join(rel)
+    repo_file("postproc/tests/fixtures").join(rel)
 }
 
 /// A wetbed run against Stoker profiles at its two dump times (+ 0.043 s).
@@ -28,13 +23,8 @@ fn post_writes_metrics_for_a_wetbed_run() {
         ])
         .arg(out.path())
         .arg(fixture("wetbed-d38-res4"))
-        .output()
-        .unwrap();
-    assert!(
-        status.status.success(),
-        "{}",
-        String::from_utf8_lossy(&status.stderr)
-    );
+        .run();
+    assert!(status.status.success(), "{}", stderr(&status));
     let metrics: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.path().join("metrics.json")).unwrap())
             .unwrap();
@@ -70,13 +60,8 @@ fn post_reads_a_foreign_folder() {
         ])
         .arg(out.path())
         .arg(fixture("dualsphysics"))
-        .output()
-        .unwrap();
-    assert!(
-        status.status.success(),
-        "{}",
-        String::from_utf8_lossy(&status.stderr)
-    );
+        .run();
+    assert!(status.status.success(), "{}", stderr(&status));
     let text = std::fs::read_to_string(out.path().join("metrics.json")).unwrap();
     assert!(text.contains("\"t_sim\": 0.176"), "{text}");
 }
@@ -102,18 +87,14 @@ fn malformed_input_exits_2_with_the_place() {
         ])
         .arg(dir.path().join("times.txt"))
         .arg(dir.path())
-        .output()
-        .unwrap();
+        .run();
     assert_eq!(output.status.code(), Some(2));
-    let stderr = String::from_utf8_lossy(&output.stderr);
+    let stderr = stderr(&output);
     assert!(
         stderr.contains("a.csv") && stderr.contains("line 2, column 2"),
         "{stderr}"
     );
-    let missing = wetbed()
-        .args(["post", "/nonexistent/run"])
-        .output()
-        .unwrap();
+    let missing = wetbed().args(["post", "/nonexistent/run"]).run();
     assert_eq!(missing.status.code(), Some(2));
 }
 
@@ -130,13 +111,8 @@ fn bench_post_prints_json() {
             "--repetitions",
             "1",
         ])
-        .output()
-        .unwrap();
-    assert!(
-        output.status.success(),
-        "{}",
-        String::from_utf8_lossy(&output.stderr)
-    );
+        .run();
+    assert!(output.status.success(), "{}", stderr(&output));
     let v: serde_json::Value = serde_json::from_slice(&output.stdout).unwrap();
     for key in [
         "ms_per_snapshot",

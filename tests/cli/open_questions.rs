@@ -4,8 +4,7 @@
 //! study table carries post's error band and the probe's noise; the report
 //! has its convergence, pressure and open-questions sections with numbers.
 
-use std::path::Path;
-use std::process::Command;
+use crate::support::{Run, json_file, wetbed};
 
 const MATRIX: &str = r#"
 description = "tiny open questions"
@@ -29,48 +28,30 @@ prefix = "res"
 values = [3, 4]
 "#;
 
-fn wetbed(args: &[&str], paths: &[&Path]) -> String {
-    let out = Command::new(env!("CARGO_BIN_EXE_wetbed"))
-        .args(args)
-        .args(paths)
-        .output()
-        .expect("the wetbed binary runs");
-    assert!(
-        out.status.success(),
-        "wetbed {args:?} failed: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    String::from_utf8_lossy(&out.stdout).into_owned()
-}
-
-fn json(path: &Path) -> serde_json::Value {
-    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
-}
-
 #[test]
 fn a_tiny_study_reports_bands_convergence_noise_and_answers() {
     let tmp = tempfile::tempdir().unwrap();
     let matrix = tmp.path().join("tiny.toml");
     std::fs::write(&matrix, MATRIX).unwrap();
     let study = tmp.path().join("study");
-    wetbed(
-        &[
+    wetbed()
+        .args([
             "study",
             "--jobs",
             "2",
             "--matrix",
             matrix.to_str().unwrap(),
             "--out",
-        ],
-        &[&study],
-    );
-    wetbed(&["report"], &[&study]);
+        ])
+        .args([&study])
+        .run_ok();
+    wetbed().args(["report"]).args([&study]).run_ok();
 
     // The table's band is post's band, case by case; every case has a noise.
     let rows = wetbed_reports::read_study_table(&study).unwrap();
     assert_eq!(rows.len(), 4);
     for row in &rows {
-        let metrics = json(
+        let metrics = json_file(
             &study
                 .join("cases")
                 .join(&row.case_id)
@@ -97,7 +78,7 @@ fn a_tiny_study_reports_bands_convergence_noise_and_answers() {
     for anchor in ["id=\"convergence\"", "id=\"pressure\"", "id=\"questions\""] {
         assert!(html.contains(anchor), "{anchor}");
     }
-    let listing = json(&study.join("report/figures.json"));
+    let listing = json_file(&study.join("report/figures.json"));
     // Two configurations (penalty, dbc), each at res 3 and 4: d0 = 38/3 and
     // 38/4 mm, coarsest first; two resolutions give no order.
     let series = listing["convergence"]["series"].as_array().unwrap();
