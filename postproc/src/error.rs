@@ -63,13 +63,13 @@ impl PostError {
     }
 
     /// True when the user's input (a file or an option) is at fault: a
-    /// malformed file, a bad option, or a path that is missing or is a
-    /// directory where a file is expected.
+    /// malformed file, a bad option, or a path that is missing, a directory
+    /// where a file is expected or a file where a directory is expected.
     pub fn is_user_input(&self) -> bool {
-        use std::io::ErrorKind::{IsADirectory, NotFound};
+        use std::io::ErrorKind::{IsADirectory, NotADirectory, NotFound};
         matches!(
             self,
             PostError::Input { .. } | PostError::Invalid(_) | PostError::Reference(_)
-        ) || matches!(self, PostError::Io { source, .. } if matches!(source.kind(), NotFound | IsADirectory))
+        ) || matches!(self, PostError::Io { source, .. } if matches!(source.kind(), NotFound | IsADirectory | NotADirectory))
     }
 }

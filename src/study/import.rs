@@ -138,6 +138,9 @@ fn check_column_kinds(runs: &[ImportedRun]) -> Result<(), String> {
 pub fn read_runs(path: &Path) -> anyhow::Result<Vec<ImportedRun>> {
     let text =
         std::fs::read_to_string(path).map_err(|e| bad_input(format!("{}: {e}", path.display())))?;
+    // Spreadsheets save CSV with a byte-order mark, which would otherwise
+    // turn the first column's name into a parameter.
+    let text = text.strip_prefix('\u{feff}').unwrap_or(&text);
     let base = path.parent().unwrap_or(Path::new("."));
     let fail = |line: usize, message: String| {
         bad_input(format!("{}: line {line}: {message}", path.display()))

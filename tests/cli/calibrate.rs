@@ -1,7 +1,7 @@
 //! `wetbed calibrate`: the metric's floor, by its own route and by the
 //! route of any foreign dump (`wetbed post --format csv`), and its bad input.
 
-use crate::support::{Run, json_stdout, stderr, wetbed};
+use crate::support::{Run, assert_bad_input, json_stdout, repo_file, stderr, wetbed, write};
 
 /// The floor of spheric-d38 at the coarse d0 = 9.5 mm (res 4) stays under
 /// the 4 % sampling limit of a staircase of d0 x d0 cells (the surface is
@@ -146,4 +146,47 @@ fn a_closed_pipe_ends_the_command_quietly() {
 #[cfg(unix)]
 fn libc_sigpipe() -> i32 {
     13
+}
+
+/// `calibrate --d0 0.0095 --jitter 0` with `more` arguments.
+fn calibrate(more: &[&std::ffi::OsStr]) -> std::process::Output {
+    wetbed()
+        .args(["calibrate", "--d0", "0.0095", "--jitter", "0"])
+        .args(more)
+        .run()
+}
+
+/// A SPHERIC profile given with `--reference` that is empty, cut in a
+/// line, holds NaN or a third column, a folder without profiles, and
+/// `--write-dumps` onto a file: exit 2, one line naming the file.
+#[test]
+fn bad_reference_files_and_dump_folders_exit_2_naming_them() {
+    let dir = tempfile::tempdir().unwrap();
+    let good =
+        std::fs::read_to_string(repo_file("reference/data/spheric-test5/d38_3.dat")).unwrap();
+    let lines: Vec<&str> = good.lines().collect();
+    let cut = format!("{}\n{}\n{}", lines[0], lines[1], &lines[2][..6]);
+    let nan = good.replacen(lines[4].split_whitespace().next().unwrap(), "NaN", 1);
+    let third: String = good.lines().map(|l| format!("{l} 7\n")).collect();
+    let cases = [
+        ("empty", String::new(), ":1:1: no points"),
+        ("cut", cut, ":3:"),
+        ("nan", nan, "x: expected a number in cm, found 'NaN'"),
+        ("third", third, "expected two columns (x y in cm), found 3"),
+    ];
+    for (name, text, says) in cases {
+        // The reader knows a SPHERIC profile by its name.
+        let folder = dir.path().join(name);
+        std::fs::create_dir(&folder).unwrap();
+        let file = write(&folder, "d38_3.dat", &text);
+        let out = calibrate(&["--reference".as_ref(), file.as_os_str()]);
+        assert_bad_input(&out, &file, Some(says));
+    }
+    let empty = dir.path().join("no-profiles");
+    std::fs::create_dir(&empty).unwrap();
+    let out = calibrate(&["--reference".as_ref(), empty.as_os_str()]);
+    assert_bad_input(&out, &empty, Some("no SPHERIC profile files"));
+    let file = write(dir.path(), "a-file", "");
+    let out = calibrate(&["--write-dumps".as_ref(), file.as_os_str()]);
+    assert_bad_input(&out, &file, None);
 }

@@ -194,6 +194,16 @@ fn bad_import_tables_exit_2_naming_the_file_line_and_column() {
             "line 2: column 1 (id): case id \".a\" cannot be a folder name".into(),
         ),
         (
+            "repeated-column",
+            format!("id,folder,format,tank,p,p\n{good_row},2\n"),
+            "line 1: column name \"p\" is empty or repeated".into(),
+        ),
+        (
+            "unnamed-column",
+            format!("id,folder,format,tank,,p\n{good_row},2\n"),
+            "line 1: column name \"\" is empty or repeated".into(),
+        ),
+        (
             "fixed-name",
             format!("id,folder,format,tank,particles\n{good_row}\n"),
             "line 1: parameter \"particles\" has the name of a study-table column".into(),
@@ -217,6 +227,10 @@ fn bad_import_tables_exit_2_naming_the_file_line_and_column() {
         );
         assert!(!out.join("cases").exists(), "{name}: something was written");
     }
+    let binary = dir.path().join("binary.csv");
+    std::fs::write(&binary, b"id,folder\n\xff\xfe,x\n").unwrap();
+    let run = wetbed_study(&["--import", binary.to_str().unwrap(), "--out", "x"]);
+    assert_exit_2(&run, &binary.display().to_string(), true);
     let missing = dir.path().join("missing.csv");
     let run = wetbed_study(&["--import", missing.to_str().unwrap(), "--out", "x"]);
     assert_exit_2(&run, &missing.display().to_string(), true);
@@ -229,4 +243,46 @@ fn bad_import_tables_exit_2_naming_the_file_line_and_column() {
         "x",
     ]);
     assert_exit_2(&with_matrix, "cannot be used with", false);
+}
+
+/// A RUNS.csv saved with a byte-order mark reads as without it (its `id`
+/// column is the ids, not a parameter), and a run whose dump is malformed
+/// is a failed case whose reason names the dump, beside the others.
+#[test]
+fn a_byte_order_mark_is_skipped_and_a_bad_run_fails_naming_its_dump() {
+    let dir = tempfile::tempdir().unwrap();
+    let broken = dir.path().join("broken");
+    std::fs::create_dir(&broken).unwrap();
+    let dump = broken.join("PartAll_0002.csv");
+    std::fs::write(&dump, "junk\n").unwrap();
+    let runs = dir.path().join("runs.csv");
+    std::fs::write(
+        &runs,
+        format!(
+            "\u{feff}id,folder,format,tank,p\n\
+             good,{},dualsphysics-csv,\"0,2\",1\n\
+             bad,broken,dualsphysics-csv,\"0,2\",2\n",
+            fixture_csv().display()
+        ),
+    )
+    .unwrap();
+    let sweep = dir.path().join("sweep");
+    let run = wetbed_study(&[
+        "--import",
+        runs.to_str().unwrap(),
+        "--reference",
+        "stoker:0.143",
+        "--out",
+        sweep.to_str().unwrap(),
+    ]);
+    assert_success(&run);
+    let rows = wetbed_reports::read_study_table(&sweep).unwrap();
+    let ids: Vec<&str> = rows.iter().map(|r| r.case_id.as_str()).collect();
+    assert_eq!(ids, ["bad", "good"]);
+    let params: Vec<&String> = rows[1].params.keys().collect();
+    assert_eq!(params, ["p"]);
+    assert_eq!(rows[0].status, "failed");
+    let failure = rows[0].failure.clone().unwrap_or_default();
+    assert!(failure.contains(&dump.display().to_string()), "{failure}");
+    assert_eq!(rows[1].status, "ok");
 }

@@ -17,6 +17,7 @@ mod kill;
 mod open_questions;
 mod post;
 mod reference;
+mod report_escaping;
 mod run;
 mod snapshot;
 mod study;

@@ -143,6 +143,21 @@ fn bad_snapshot_files_exit_2_naming_the_file_and_line() {
             text_of_good.replace("end 3 15", "end 3 16"),
             "`end` counts 3 times and 16 points, the file has 3 and 15",
         ),
+        (
+            "format",
+            text_of_good.replace("format 1", "format 2"),
+            "line 1: expected `# wetbed surface snapshot, format 1`",
+        ),
+        (
+            "column",
+            text_of_good.replacen(&first_point, &format!("{first_point} 5"), 1),
+            "line 7: expected `t TIME`, `x eta` or `end TIMES POINTS`",
+        ),
+        (
+            "time",
+            text_of_good.replacen("t 0.100022", "t NaN", 1),
+            "line 6: expected `t TIME` with the time in s, found \"t NaN\"",
+        ),
     ];
     for (name, content, place) in cases {
         let path = dir.path().join(format!("{name}.snapshot"));
@@ -166,4 +181,25 @@ fn bad_snapshot_files_exit_2_naming_the_file_and_line() {
         &["--reference", "none", "--check", missing.to_str().unwrap()],
     );
     assert_exit_2(&run, &missing.display().to_string(), true);
+    let binary = dir.path().join("binary.snapshot");
+    std::fs::write(&binary, b"\xff\xfe\x00 not text").unwrap();
+    let folder = dir.path().join("folder.snapshot");
+    std::fs::create_dir(&folder).unwrap();
+    for (file, says) in [(&binary, "not UTF-8 text"), (&folder, "")] {
+        let run = wetbed_on(
+            &["snapshot"],
+            &fixture_csv(),
+            &["--reference", "none", "--check", file.to_str().unwrap()],
+        );
+        assert_exit_2(&run, &file.display().to_string(), true);
+        assert!(text(&run.stderr).contains(says), "{}", text(&run.stderr));
+    }
+    // --write into a folder that does not exist.
+    let nowhere = dir.path().join("no/such/folder/s.snapshot");
+    let run = wetbed_on(
+        &["snapshot"],
+        &fixture_csv(),
+        &["--reference", "none", "--write", nowhere.to_str().unwrap()],
+    );
+    assert_exit_2(&run, &nowhere.display().to_string(), true);
 }

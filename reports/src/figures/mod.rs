@@ -68,17 +68,28 @@ pub struct BuiltFigure {
     pub caption: String,
 }
 
-/// A file-name-safe version of `text`.
+/// A file-name-safe version of `text`: ASCII letters, digits, `-`, `.`
+/// and `_` are kept, any other character becomes `_`; when one did, a
+/// hash of `text` follows, so that texts differing only there (case ids
+/// `a<b` and `a>b`) keep their own files and anchors.
 pub fn file_stem(text: &str) -> String {
-    text.chars()
-        .map(|c| {
-            if c.is_ascii_alphanumeric() || c == '-' || c == '.' {
-                c
-            } else {
-                '_'
-            }
-        })
-        .collect()
+    let safe = |c: char| c.is_ascii_alphanumeric() || matches!(c, '-' | '.' | '_');
+    let stem: String = text
+        .chars()
+        .map(|c| if safe(c) { c } else { '_' })
+        .collect();
+    if text.chars().all(safe) {
+        stem
+    } else {
+        format!("{stem}-{:08x}", fnv1a(text))
+    }
+}
+
+/// The 32-bit FNV-1a hash: short and the same on every machine and run.
+fn fnv1a(text: &str) -> u32 {
+    text.bytes().fold(0x811c_9dc5, |hash, byte| {
+        (hash ^ u32::from(byte)).wrapping_mul(0x0100_0193)
+    })
 }
 
 /// How a group of cases sharing `value` of parameter `axis` is named:
@@ -108,8 +119,15 @@ mod tests {
 
     #[test]
     fn stems_are_safe_file_names() {
-        assert_eq!(file_stem("fig9_wall scale/2"), "fig9_wall_scale_2");
         assert_eq!(file_stem("case_gruneisen_q0.1-0"), "case_gruneisen_q0.1-0");
+        let (a, b) = (
+            file_stem("fig9_wall scale/2"),
+            file_stem("fig9_wall/scale 2"),
+        );
+        assert!(a.starts_with("fig9_wall_scale_2-"), "{a}");
+        assert_ne!(a, b, "texts that differ only in replaced characters");
+        // FNV-1a of "a" by hand: (0x811c9dc5 ^ 0x61) * 0x01000193 mod 2^32.
+        assert_eq!(fnv1a("a"), 0xe40c_292c);
     }
 
     #[test]
