@@ -1,4 +1,4 @@
-//! ARC boundary detection (Dilts 2000, MLSPH II), SPEC 5.1.
+//! ARC boundary detection (Dilts 2000, MLSPH II), docs/metric.md §5.1.
 //!
 //! Every fluid particle gets a circle of radius r. Neighbours and walls
 //! cover arcs of it; what stays uncovered faces air, and a particle with an
@@ -53,7 +53,7 @@ impl Boundary {
 }
 
 /// Half-angle of the arc of circle i (radius `ri`) covered by circle j
-/// (radius `rj`) at centre distance `d` (SPEC 5.1):
+/// (radius `rj`) at centre distance `d` (docs/metric.md §5.1):
 /// acos((ri^2 + d^2 - rj^2) / (2 ri d)), radians, when the circles cross
 /// (|ri - rj| < d < ri + rj). `Some(PI)` when circle i lies inside j (all
 /// covered); `None` when they do not touch or j lies inside i.
@@ -110,7 +110,7 @@ pub fn uncovered_arcs(covered: &mut Vec<(f64, f64)>) -> Vec<(f64, f64)> {
     gaps
 }
 
-/// ARC boundary detection on one snapshot (SPEC 5.1): every particle's
+/// ARC boundary detection on one snapshot (docs/metric.md §5.1): every particle's
 /// uncovered arcs after its neighbours (all particles within 2 r) and the
 /// `walls` (the directions that hit a wall within r) have covered theirs.
 /// `radius` is the ARC radius r, m; it must exceed d0 / sqrt(2) for the
@@ -204,7 +204,7 @@ fn surely_covered(offsets: &[[f64; 2]], radius: f64) -> bool {
 }
 
 /// The arcs of a circle (radius r, at `centre`) covered by the neighbours
-/// at `offsets` (Eq. of SPEC 5.1 via [`covered_half_angle`]) and by the walls.
+/// at `offsets` (the half-angle of docs/metric.md §5.1 via [`covered_half_angle`]) and by the walls.
 fn covering_arcs(
     offsets: &[[f64; 2]],
     walls: &Walls,

@@ -1,4 +1,4 @@
-//! Dummy seeding on the uncovered arcs (SPEC 5.2): the dummy nodes are the
+//! Dummy seeding on the uncovered arcs (docs/metric.md §5.2): the dummy nodes are the
 //! free surface.
 
 use crate::{Boundary, Snapshot, SurfaceParams, Walls};
@@ -33,10 +33,10 @@ pub fn dummies_on_arc(width: f64, radius: f64, spacing: f64) -> usize {
     ((width * radius / spacing).ceil() as usize).max(1)
 }
 
-/// Seeds every uncovered arc of `boundary` with dummy nodes (SPEC 5.2):
+/// Seeds every uncovered arc of `boundary` with dummy nodes (docs/metric.md §5.2):
 /// in the arc's directions, at the surface radius s of `params` from the
 /// particle (where its water ends, not on the ARC circle of radius r),
-/// at most the dummy spacing apart along the arc (m, the SPEC asks for
+/// at most the dummy spacing apart along the arc (m, docs/metric.md §5.2 asks for
 /// <= d0/2). The arc is cut into equal pieces and a dummy sits at the
 /// middle of each, so no dummy lands on an arc's end, where it would
 /// coincide with the neighbouring particle's first dummy.
@@ -57,7 +57,7 @@ pub fn seed_dummies(snap: &Snapshot, boundary: &Boundary, params: &SurfaceParams
     out
 }
 
-/// The wall nodes (SPEC 5.3, our addition): for every particle closer than
+/// The wall nodes (docs/metric.md §5.3, our addition): for every particle closer than
 /// `radius` (m) to a wall segment, the foot of the perpendicular on it when
 /// that lies on the segment, carrying the particle's fields. Walls cover
 /// the arcs facing them, so no dummy is seeded there; these nodes let the

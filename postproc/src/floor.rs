@@ -1,4 +1,4 @@
-//! The metric's own floor (SPEC 5.3): the reference's water region sampled
+//! The metric's own floor (docs/metric.md §5.9): the reference's water region sampled
 //! as particles on a d0 lattice and post-processed against the same
 //! reference, through the same stages as any dump.
 //!

@@ -1,5 +1,5 @@
 //! Barycentric interpolation, Eq. (18), from the fluid triangles onto a
-//! structured grid (SPEC 5.4).
+//! structured grid (docs/metric.md §5.4).
 //!
 //! Grid nodes are located by walking: every node starts spade's walk from a
 //! corner of the triangle that held the previous node of its row, so a row
@@ -140,7 +140,7 @@ impl NodeValues {
     }
 
     /// The [`FLOW_FIELDS`] of `snap`: a particle carries its own values, a
-    /// dummy its parent's (SPEC 5.2).
+    /// dummy its parent's (docs/metric.md §5.2).
     pub fn flow(mesh: &FluidMesh, snap: &Snapshot) -> Self {
         Self::from_nodes(mesh, &FLOW_FIELDS, |node, out| {
             let p = node.parent as usize;

@@ -1,5 +1,5 @@
 //! `wetbed-postproc`: from particle dumps to the free surface, grids and
-//! the overlap error against the experiment (SPEC section 5, the paper's
+//! the overlap error against the experiment (docs/metric.md §5, the paper's
 //! section 2.4).
 //!
 //! It owns reading dumps (wetbed's own Parquet dumps with `run.json`, and

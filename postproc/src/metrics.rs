@@ -10,7 +10,7 @@ use serde::{Deserialize, Serialize};
 use crate::{Floor, PostError};
 
 /// One profile time in `metrics.json`.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct TimeMetrics {
     /// Experiment time, s.
     pub t_exp: f64,
@@ -53,7 +53,7 @@ pub struct ShiftPoint {
 }
 
 /// `post/metrics.json` (contract 4).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct Metrics {
     /// Mean of the per-time errors, a fraction.
     pub mean_error: f64,

@@ -1,4 +1,4 @@
-//! The overlap error against an experimental profile (SPEC 5.6).
+//! The overlap error against an experimental profile (docs/metric.md §5.6).
 
 use crate::{GridSpec, PostError};
 use rayon::prelude::*;
@@ -7,7 +7,7 @@ use wetbed_reference::Profile;
 
 /// Default vertical offset of the experimental profile for the error band,
 /// m: the digitising scatter of the SPHERIC Test 5 profiles, about +-0.7 cm
-/// (SPEC section 6).
+/// (docs/reference.md §6).
 pub const DEFAULT_PROFILE_OFFSET: f64 = 0.007;
 
 /// The error of one profile time.
@@ -44,7 +44,7 @@ pub fn point_in_polygon(polygon: &[[f64; 2]], x: f64, y: f64) -> bool {
     inside
 }
 
-/// The overlap error of SPEC 5.6: within the profile's `x_window` (m,
+/// The overlap error of docs/metric.md §5.6: within the profile's `x_window` (m,
 /// inclusive), count the grid nodes where exactly one of "inside the
 /// experimental `polygon`" (even-odd) and "simulation has fluid" (`fluid`,
 /// one flag per node of `grid`) holds, and divide by the number of nodes

@@ -8,14 +8,14 @@ use crate::{
 use std::time::Instant;
 
 /// Default ARC radius in units of d0: 1.0. It must exceed 1/sqrt(2) = 0.707
-/// (SPEC 5.1); at 1.0 a neighbour at d0 covers +-60 degrees, so a lattice
+/// (docs/metric.md §5.1); at 1.0 a neighbour at d0 covers +-60 degrees, so a lattice
 /// jittered by 0.1 d0 per axis (neighbours up to 1.2 d0 away, still +-53
 /// degrees) keeps its interior covered. The radius decides which particles
 /// are on the surface and which directions face air; it does not decide
 /// where the surface stands (that is [`SurfaceParams::surface_radius`]).
 pub const ARC_RADIUS_D0: f64 = 1.0;
 
-/// Default dummy spacing along the arcs in units of d0: 0.5 (SPEC 5.2 asks
+/// Default dummy spacing along the arcs in units of d0: 0.5 (docs/metric.md §5.2 asks
 /// for <= d0/2).
 pub const DUMMY_SPACING_D0: f64 = 0.5;
 

@@ -1,4 +1,4 @@
-//! Streamlines in the gridded velocity field (SPEC 5.5, the paper's Figure 3 right).
+//! Streamlines in the gridded velocity field (docs/metric.md §5.5, the paper's Figure 3 right).
 
 use crate::GridFields;
 use rand::{Rng, SeedableRng};

@@ -1,5 +1,5 @@
 //! Delaunay triangulation of particles and dummies (spade) and the rule
-//! that drops the triangles spanning air (SPEC 5.3).
+//! that drops the triangles spanning air (docs/metric.md §5.3).
 //!
 //! The rule: **a triangle is fluid when its centroid lies within 1.15
 //! reaches of the parent of one of its corners**, the reach being the
@@ -45,7 +45,7 @@ pub struct Node {
 pub enum NodeKind {
     /// A fluid particle.
     Particle,
-    /// A dummy node on an uncovered ARC arc: the free surface (SPEC 5.2).
+    /// A dummy node on an uncovered ARC arc: the free surface (docs/metric.md §5.2).
     Dummy,
     /// A particle's foot on a wall within its ARC circle: it extends the
     /// fluid region from the particles (which sit about d0/2 off a wall) to
@@ -116,7 +116,7 @@ pub(crate) const OUTER_FACE: u32 = 0;
 /// corner's parent, as a factor (see the module doc).
 pub const FLUID_RULE_SLACK: f64 = 1.15;
 
-/// The fluid-triangle rule (SPEC 5.3), all lengths in m: a triangle
+/// The fluid-triangle rule (docs/metric.md §5.3), all lengths in m: a triangle
 /// `corners` is fluid when no side is longer than `limits.longest_side`
 /// and either its centroid lies within [`FLUID_RULE_SLACK`] x `reaches[k]`
 /// of `parents[k]` (the particle behind corner k) for some k, or the three

@@ -1,4 +1,4 @@
-//! ARC boundary detection on lattice blocks (SPEC 5.1).
+//! ARC boundary detection on lattice blocks (docs/metric.md §5.1).
 
 mod common;
 use common::{D0, block, jitter, snapshot};

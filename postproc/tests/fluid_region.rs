@@ -1,5 +1,5 @@
-//! The fluid region the triangle rule keeps (SPEC 5.3) and the linear
-//! reproduction of the barycentric grid (SPEC 5.4).
+//! The fluid region the triangle rule keeps (docs/metric.md §5.3) and the linear
+//! reproduction of the barycentric grid (docs/metric.md §5.4).
 
 mod common;
 use common::{D0, block, jitter, mesh, mesh_with, snapshot};

@@ -1,4 +1,4 @@
-//! The overlap error end to end on synthetic blocks (SPEC 5.6).
+//! The overlap error end to end on synthetic blocks (docs/metric.md §5.6).
 
 mod common;
 use common::{D0, snapshot};
@@ -77,7 +77,7 @@ fn a_shifted_block_has_the_analytic_error() {
 }
 
 /// d38_2 runs out to x = 103.17 cm and back to 98.33 cm at its end: the
-/// wet bed under its far field, beyond the last point, is water (SPEC 5.6).
+/// wet bed under its far field, beyond the last point, is water (docs/metric.md §5.6).
 #[test]
 fn the_far_field_of_d38_2_is_wet_beyond_its_last_point() {
     let set = wetbed_reference::resolve("spheric-d38", 0.038).unwrap();

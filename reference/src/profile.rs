@@ -91,7 +91,7 @@ impl Profile {
     /// The water region as a polygon (m): the points in file order up to
     /// the furthest downstream one, then down to the bed there and back
     /// along the bed to the first point's x, `(x_max, 0), (x_first, 0)`;
-    /// the closing edge to the first point is implied (SPEC 5.6). Where the
+    /// the closing edge to the first point is implied (docs/metric.md §5.6). Where the
     /// bore overturns, the contour runs backwards and on again, and the
     /// polygon self-intersects: use the even-odd rule. Points after the
     /// furthest downstream one run back over water already enclosed (the

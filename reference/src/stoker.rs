@@ -1,5 +1,5 @@
 //! The Stoker (1957) shallow-water solution of a dam break over a wet bed
-//! (SPEC section 6): a rarefaction into the reservoir, a uniform middle
+//! (docs/reference.md §6): a rarefaction into the reservoir, a uniform middle
 //! state, and a bore running into the still channel water.
 //!
 //! Positions are measured from the gate (x_rel = x - x0), times from the
@@ -11,7 +11,7 @@
 use crate::error::ReferenceError;
 use crate::profile::{Profile, ProfileSource};
 
-/// The middle-state equation of SPEC section 6 (Stoker 1957), with
+/// The middle-state equation of docs/reference.md §6 (Stoker 1957), with
 /// c_r^2 = g h_r:
 ///
 /// F(c_m) = -8 c_r^2 c_m^2 (c_l - c_m)^2 + (c_m^2 - c_r^2)^2 (c_m^2 + c_r^2),

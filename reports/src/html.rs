@@ -4,9 +4,9 @@
 use std::fmt::Write;
 
 use crate::figures::BuiltFigure;
-use crate::inputs::TimeMetrics;
 use crate::plot::FigureFiles;
 use crate::study::{Case, Study, short_value, value_text};
+use wetbed_postproc::TimeMetrics;
 
 /// The page's style sheet.
 const CSS: &str = "
@@ -102,7 +102,7 @@ impl<'a> Page<'a> {
         let spacing = s
             .cases
             .iter()
-            .find_map(|c| c.metrics.as_ref()?.grid_spacing);
+            .find_map(|c| Some(c.metrics.as_ref()?.grid_spacing));
         let _ = write!(
             self.out,
             "<p>{} cases: {ok} finished, {failed} failed. Reference: {}. Channel depth: {} m. Time shift: {:.3} s. Error grid spacing: {} m.</p>\n\
@@ -289,17 +289,16 @@ impl<'a> Page<'a> {
     fn time_table(&mut self, per_time: &[TimeMetrics]) {
         self.out.push_str("<table><tr><th>t_exp (s)</th><th>t_sim (s)</th><th>error (%)</th><th>profile moved down (%)</th><th>profile moved up (%)</th><th>experiment nodes</th><th>mismatched nodes</th><th>front sim (m)</th><th>front exp (m)</th></tr>\n");
         for t in per_time {
-            let count = |n: Option<u64>| n.map_or("–".to_owned(), |n| n.to_string());
             let _ = writeln!(
                 self.out,
                 "<tr><td>{:.3}</td><td>{:.3}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>",
                 t.t_exp,
                 t.t_sim,
-                percent(t.error),
+                percent(Some(t.error)),
                 percent(t.error_down),
                 percent(t.error_up),
-                count(t.exp_nodes),
-                count(t.mismatch_nodes),
+                t.exp_nodes,
+                t.mismatch_nodes,
                 number(t.front_sim, 3),
                 number(t.front_exp, 3)
             );

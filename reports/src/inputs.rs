@@ -7,55 +7,21 @@ use std::fs;
 use std::path::{Path, PathBuf};
 use wetbed_io::probe_csv::ProbeSeries;
 use wetbed_io::run_json::RunManifest;
+use wetbed_postproc::Metrics;
 
 use polars::prelude::*;
-use serde::Deserialize;
 use serde::de::DeserializeOwned;
 
 use crate::ReportError;
 
-/// One reference time of `post/metrics.json`.
-#[derive(Debug, Clone, Default, Deserialize)]
-#[serde(default)]
-pub struct TimeMetrics {
-    /// Experiment time of the profile, s.
-    pub t_exp: f64,
-    /// Simulation time compared with it (t_exp - shift), s.
-    pub t_sim: f64,
-    /// Overlap error (fraction), SPEC 5.6.
-    pub error: Option<f64>,
-    /// Grid nodes with water in the experiment.
-    pub exp_nodes: Option<u64>,
-    /// Grid nodes where experiment and simulation disagree.
-    pub mismatch_nodes: Option<u64>,
-    /// Whether the state was interpolated between dumps.
-    pub interpolated: Option<bool>,
-    /// Simulated front position, m.
-    pub front_sim: Option<f64>,
-    /// Experimental front position, m.
-    pub front_exp: Option<f64>,
-    /// Overlap error against the profile moved down by post's profile offset.
-    pub error_down: Option<f64>,
-    /// Overlap error against the profile moved up by it.
-    pub error_up: Option<f64>,
-}
-
-/// The parts of `post/metrics.json` the report uses.
-#[derive(Debug, Clone, Default, Deserialize)]
-#[serde(default)]
-pub struct CaseMetrics {
-    /// Mean overlap error (fraction).
-    pub mean_error: Option<f64>,
-    /// One entry per reference time.
-    pub per_time: Vec<TimeMetrics>,
-    /// Time shift between experiment and simulation, s.
-    pub shift: Option<f64>,
-    /// Grid spacing of the error count, m.
-    pub grid_spacing: Option<f64>,
-    /// Name of the reference the case was compared with.
-    pub reference: Option<String>,
-    /// The error window `[x0, x1, y0, y1]`, m.
-    pub window: Option<[f64; 4]>,
+/// The metrics of the post folder `post_dir` (`wetbed_postproc::Metrics`,
+/// the one reader of the file); `Ok(None)` when post-processing has not
+/// finished there.
+pub fn read_metrics(post_dir: &Path) -> Result<Option<Metrics>, ReportError> {
+    Metrics::read(post_dir).map_err(|e| match e {
+        wetbed_postproc::PostError::Input { path, message } => ReportError::content(path, message),
+        other => ReportError::content(post_dir, other.to_string()),
+    })
 }
 
 /// The run manifest of `case_dir`; `Ok(None)` when it has none (an
@@ -328,7 +294,7 @@ mod tests {
         let dir = tempfile::tempdir().unwrap();
         let path = layout::metrics_json(dir.path());
         fs::write(&path, "{\n  \"mean_error\": oops\n}").unwrap();
-        let err = read_json::<CaseMetrics>(&path).unwrap_err().to_string();
+        let err = read_metrics(dir.path()).unwrap_err().to_string();
         assert!(err.contains("metrics.json: line 2"), "{err}");
     }
 }

@@ -11,7 +11,9 @@ use crate::ReportError;
 use wetbed_io::layout;
 use wetbed_io::run_json::RunManifest;
 
-use crate::inputs::{CaseMetrics, read_json, read_run};
+use wetbed_postproc::Metrics;
+
+use crate::inputs::{read_metrics, read_run};
 use crate::table::{StudyRow, read_study_table};
 
 /// The parameters that make up the paper's "EOS x viscosity pair" (Table 2).
@@ -27,7 +29,7 @@ pub struct Case {
     /// `STUDY_DIR/cases/<id>/post`.
     pub post_dir: PathBuf,
     /// `post/metrics.json`, when present.
-    pub metrics: Option<CaseMetrics>,
+    pub metrics: Option<Metrics>,
     /// `run.json`, when present.
     pub run: Option<RunManifest>,
 }
@@ -192,7 +194,7 @@ impl Study {
         for row in rows {
             let case_dir = layout::case_dir(dir, &row.case_id);
             let post_dir = layout::post_dir(&case_dir);
-            let metrics = read_json::<CaseMetrics>(&layout::metrics_json(&post_dir));
+            let metrics = read_metrics(&post_dir);
             let metrics = usable(metrics, &mut warnings);
             let run = usable(read_run(&case_dir), &mut warnings);
             cases.push(Case {
@@ -220,8 +222,8 @@ impl Study {
                     .find_map(|c| c.row.params.get("depth")?.as_f64())
             });
         let metrics = cases.iter().find_map(|c| c.metrics.as_ref());
-        let shift = metrics.and_then(|m| m.shift).unwrap_or(0.0);
-        let reference = match (metrics.and_then(|m| m.reference.clone()), depth) {
+        let shift = metrics.map_or(0.0, |m| m.shift);
+        let reference = match (metrics.map(|m| m.reference.clone()), depth) {
             (Some(name), Some(depth)) => wetbed_reference::resolve(&name, depth)
                 .map_err(|e| warnings.push(format!("reference `{name}`: {e}")))
                 .ok(),

@@ -69,7 +69,7 @@ pub struct StudyRow {
     pub steps: u64,
     /// Wall-clock time of the run, s.
     pub wall_time_s: f64,
-    /// Mean overlap error over the reference times (fraction), SPEC 5.6.
+    /// Mean overlap error over the reference times (fraction), docs/metric.md §5.6.
     pub mean_error: Option<f64>,
     /// Lower end of the error band (fraction): the smallest of the mean
     /// errors against the profile as digitised and moved down and up by the

@@ -11,7 +11,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::SolverError;
 
-/// Equation of state (SPEC section 3).
+/// Equation of state (docs/model.md §3).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum EosKind {
@@ -25,7 +25,7 @@ pub enum EosKind {
     Tait,
 }
 
-/// Smoothing-length mode (SPEC section 2).
+/// Smoothing-length mode (docs/model.md §2).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum SmoothingMode {
@@ -35,7 +35,7 @@ pub enum SmoothingMode {
     Dynamic,
 }
 
-/// Wall model (SPEC section 4).
+/// Wall model (docs/model.md §4).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum WallKind {
@@ -45,7 +45,7 @@ pub enum WallKind {
     Dbc,
 }
 
-/// Time integration scheme (SPEC section 2).
+/// Time integration scheme (docs/model.md §2).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum IntegratorKind {
@@ -69,13 +69,13 @@ pub enum MomentumForm {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum SmoothingFactor {
-    /// 1/dim = 1/2 in 2D, from h ~ (m/rho)^(1/dim) (SPEC's default).
+    /// 1/dim = 1/2 in 2D, from h ~ (m/rho)^(1/dim) (the default of docs/model.md §2.5).
     InverseDim,
     /// 1/3, as the paper prints (LS-DYNA's 3D value).
     Printed,
 }
 
-/// Smoothing kernel (SPEC section 2; Wendland C2 beyond the paper).
+/// Smoothing kernel (docs/model.md §2; Wendland C2 beyond the paper).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum KernelKind {
@@ -97,7 +97,7 @@ pub enum DiffusionKind {
     Fourtakas,
 }
 
-/// Which coefficient of Eq. (13) each of (q1, q2) is (SPEC section 2).
+/// Which coefficient of Eq. (13) each of (q1, q2) is (docs/model.md §2).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum QConvention {
@@ -191,7 +191,7 @@ case_fields! {
     q2: f64 = 0.0;
     /// Which term of Eq. (13) q1 and q2 multiply.
     q_convention: QConvention = QConvention::Eq13;
-    /// Water height in the tank at rest (behind the gate), m: SPEC's H =
+    /// Water height in the tank at rest (behind the gate), m: docs/model.md §1's H =
     /// 0.15, or 0.168 for the paper's particle counts.
     tank_fill: f64 = crate::constants::TANK_DEPTH;
     /// Smoothing-length mode.
@@ -221,7 +221,7 @@ case_fields! {
     h_factor: SmoothingFactor = SmoothingFactor::InverseDim;
     /// Gruneisen initial internal energy per unit initial volume E0 at the
     /// physical c0 = 1484 m/s, Pa (J/m^3). Table 1 prints 3.072e5 "J/kg";
-    /// LS-DYNA's E0 is per unit volume, and the SPEC reads it so (about
+    /// LS-DYNA's E0 is per unit volume, and docs/model.md §3.1 reads it so (about
     /// 34 kPa of background pressure at rest). At another c0 the EOS uses
     /// e0 (c0/1484)^2 (see `eos::gruneisen::energy_at`).
     e0: f64 = crate::eos::gruneisen::TABLE1_E0;

@@ -1,4 +1,4 @@
-//! Physical and geometric constants of the case (SPEC section 1), SI units.
+//! Physical and geometric constants of the case (docs/model.md §1), SI units.
 
 /// Reference density of water rho0, kg/m^3.
 pub const RHO0: f64 = 1000.0;

@@ -1,4 +1,4 @@
-//! The case geometry (SPEC section 1): water blocks filled with a square
+//! The case geometry (docs/model.md §1): water blocks filled with a square
 //! lattice, fixed wall lines and the gate.
 
 use crate::config::CaseConfig;
@@ -38,8 +38,8 @@ impl Geometry {
         Geometry::dam_break(case.depth, case.tank_fill)
     }
 
-    /// SPEC section 1: a tank 0.38 m long filled to `tank_fill` (H = 0.15 m
-    /// in the SPEC) behind the gate, channel water of `depth` from the gate
+    /// docs/model.md §1: a tank 0.38 m long filled to `tank_fill` (H = 0.15 m
+    /// by default) behind the gate, channel water of `depth` from the gate
     /// to the end wall at x = 2 m.
     pub fn dam_break(depth: f64, tank_fill: f64) -> Geometry {
         Geometry {
@@ -137,7 +137,7 @@ impl BlockFill {
 impl WaterBlock {
     /// The block's lattice: it holds the block's water, round(area / d0^2)
     /// particles of d0^2 each (so the fluid area is the block's to half a
-    /// particle at every resolution, SPEC section 1), on the square lattice
+    /// particle at every resolution, docs/model.md §1), on the square lattice
     /// of spacing d0 that starts d0/2 from the left and bottom edges. The
     /// particles fill rows of as many columns as fit; the remainder is a
     /// partial top row from the left edge (a step of d0 in the surface

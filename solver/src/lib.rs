@@ -2,9 +2,9 @@
 //! SPHERIC wet-bed dam break, set up as the paper's (Jonsson et al. 2015,
 //! LS-DYNA) model with every parameter the paper varies as a case field.
 //!
-//! It owns: the case ([`CaseConfig`], SPEC section 1, with its presets) and
+//! It owns: the case ([`CaseConfig`], docs/model.md §1, with its presets) and
 //! its geometry, particle lattice and wall-particle layers; the physics of
-//! SPEC sections 2-4, one trait per concept and one file per variant
+//! docs/model.md §2-§4, one trait per concept and one file per variant
 //! ([`kernel`]: cubic spline, Wendland C2; [`eos`]; [`walls`]: penalty
 //! contact, dynamic boundary particles; [`integrator`]), the Monaghan
 //! viscosity, the smoothing length, the time step, and the models beyond

@@ -62,7 +62,9 @@ pub struct RunSummary {
 /// Interval between progress updates, s of wall time.
 const PROGRESS_INTERVAL_S: f64 = 0.1;
 
-pub use crate::simulation::checkpoint::{CHECKPOINT_FILE, Checkpoint};
+pub use crate::simulation::checkpoint::{
+    BYTES_PER_PARTICLE as CHECKPOINT_BYTES_PER_PARTICLE, CHECKPOINT_FILE, Checkpoint,
+};
 
 /// Runs the dam-break case of `case` and writes `out_dir/run.json` and
 /// `out_dir/dumps/<index:05>.parquet` (and `.vtp` when `case.vtk`). The run

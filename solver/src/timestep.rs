@@ -1,7 +1,7 @@
 //! The time step: Eq. (16) with the force criterion.
 
 /// Coefficient of the force criterion dt_f = FORCE_COEFF min_i sqrt(h_i / |a_i|)
-/// (Monaghan 1992; SPEC section 2).
+/// (Monaghan 1992; docs/model.md §2).
 pub const FORCE_COEFF: f64 = 0.25;
 
 /// Eq. (16) for one particle: C_CFL h_i / (c_i + |v_i|), s.

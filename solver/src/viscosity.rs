@@ -17,7 +17,7 @@ pub struct ViscosityCoefficients {
 }
 
 impl ViscosityCoefficients {
-    /// (q1, q2) read by `convention` (SPEC section 2: which is which is open).
+    /// (q1, q2) read by `convention` (docs/model.md §2: which is which is open).
     ///
     /// - `eq13`: Eq. (13) as the paper prints it, q1 linear, q2 quadratic.
     /// - `ls-dyna`: the paper ran LS-DYNA, whose cards name the coefficients

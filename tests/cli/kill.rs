@@ -372,3 +372,101 @@ fn a_study_case_killed_after_its_checkpoint_is_resumed() {
         table_without_wall_time(&whole)
     );
 }
+
+/// One case long enough (some 5 s, estimated over the one second asked
+/// for by `--checkpoint-after 1`) to get checkpoints from the study's
+/// default policy: the matrix sets no `checkpoint_every`.
+const LONG_CASE: &str = r#"description = "one long case"
+reference = "stoker:0.156"
+shift = 0.043
+
+[fixed]
+depth = 0.038
+res = 10
+eos = "morris"
+c0 = 12.1
+t_end = 0.12
+dump_every = 0.04
+"#;
+
+/// Checkpoints by default: a study case the matrix never asked to
+/// checkpoint is killed once its first checkpoint is on the disk, the rerun
+/// resumes it (`resumed 1`) and writes the uninterrupted run's dumps; a
+/// rerun with checkpoints turned off re-runs nothing (the interval is not
+/// part of the case).
+#[test]
+fn a_long_study_case_gets_checkpoints_by_default_and_resumes_from_them() {
+    let _alone = one_at_a_time();
+    let tmp = tempfile::tempdir().unwrap();
+    let matrix = tmp.path().join("long.toml");
+    std::fs::write(&matrix, LONG_CASE).unwrap();
+    let long = |out: &Path, after: &str| {
+        let mut cmd = study(&matrix, out);
+        cmd.args(["--checkpoint-after", after, "--json"]);
+        cmd
+    };
+    let summary_of = |cmd: &mut Command| -> serde_json::Value {
+        let out = cmd.stdout(Stdio::piped()).output().unwrap();
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        serde_json::from_slice(&out.stdout).unwrap()
+    };
+    let whole = tmp.path().join("whole");
+    summary_of(&mut long(&whole, "never"));
+
+    let killed = tmp.path().join("killed");
+    let case_dirs = |dir: &Path| -> Vec<PathBuf> {
+        std::fs::read_dir(dir.join("cases"))
+            .into_iter()
+            .flatten()
+            .flatten()
+            .map(|e| e.path())
+            .filter(|p| p.is_dir())
+            .collect()
+    };
+    let mut child = long(&killed, "1").stdout(Stdio::null()).spawn().unwrap();
+    let case = loop {
+        let checkpointed = case_dirs(&killed)
+            .into_iter()
+            .find(|d| d.join(wetbed_solver::run::CHECKPOINT_FILE).exists());
+        if let Some(case) = checkpointed {
+            break case;
+        }
+        assert!(
+            child.try_wait().unwrap().is_none(),
+            "the case ended without a checkpoint: the default policy wrote none"
+        );
+        std::thread::sleep(Duration::from_millis(5));
+    };
+    child.kill().unwrap();
+    child.wait().unwrap();
+
+    let summary = summary_of(&mut long(&killed, "1"));
+    assert_eq!(
+        (summary["ran"].as_u64(), summary["resumed"].as_u64()),
+        (Some(1), Some(1)),
+        "{summary}"
+    );
+    let whole_case = whole.join("cases").join(case.file_name().unwrap());
+    let dumps = |dir: &Path| files_under(&dir.join("dumps"));
+    assert_eq!(dumps(&case).len(), dumps(&whole_case).len());
+    for file in dumps(&whole_case) {
+        let name = file.strip_prefix(&whole_case).unwrap();
+        assert!(
+            std::fs::read(&file).unwrap() == std::fs::read(case.join(name)).unwrap(),
+            "{} differs from the uninterrupted run's",
+            name.display()
+        );
+    }
+    assert_eq!(
+        table_without_wall_time(&killed),
+        table_without_wall_time(&whole)
+    );
+
+    let again = summary_of(&mut long(&killed, "never"));
+    assert_eq!(again["ran"].as_u64(), Some(0), "{again}");
+    assert_eq!(again["skipped"].as_u64(), Some(1), "{again}");
+}

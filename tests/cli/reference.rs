@@ -38,7 +38,7 @@ fn stoker_json_is_one_object_with_the_contract_keys() {
     sorted.sort();
     assert_eq!(sorted, expected);
     let get = |key: &str| object[key].as_f64().unwrap();
-    // c_m from a 40-digit mpmath solve of the SPEC 6 equation; the other
+    // c_m from a 40-digit mpmath solve of the equation of docs/reference.md §6.3; the other
     // values follow from it: h_m = c_m^2/g, u_m = 2 (c_l - c_m), x_a = -c_l t.
     assert!((get("c_m") - 0.788_563_703_145_549_8).abs() < 1e-12);
     assert!((get("h_m") - get("c_m").powi(2) / 9.81).abs() < 1e-15);

@@ -179,7 +179,7 @@ pub struct SourceOptions {
     pub tank: Option<(f64, f64)>,
 }
 
-/// Height of the walls `--tank` builds, m (SPEC 1: wall height >= 0.30 m).
+/// Height of the walls `--tank` builds, m (docs/model.md §1: wall height >= 0.30 m).
 pub const TANK_WALL_HEIGHT: f64 = 0.5;
 
 impl RunSource {

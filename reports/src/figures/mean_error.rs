@@ -225,7 +225,7 @@ pub fn fig9_figure(study: &Study, numbers: &Fig9Numbers) -> BuiltFigure {
         kind: FigureKind::MeanError,
         case_id: None,
         caption: format!(
-            "Mean overlap error (SPEC 5.6) per EOS x viscosity pair, {by}.{}{}{}",
+            "Mean overlap error (docs/metric.md §5.6) per EOS x viscosity pair, {by}.{}{}{}",
             if has_floor {
                 " The pale foot of each bar, under its black line, is the metric's floor at the cases' particle spacing: the experiment's own water sampled as particles at that d0 and scored against itself (`wetbed calibrate`). That much of the bar is the instrument's; only the rest is the simulation's."
             } else {

@@ -57,7 +57,7 @@ pub fn error_time_figure(study: &Study) -> BuiltFigure {
         },
         kind: FigureKind::ErrorTime,
         case_id: None,
-        caption: "Overlap error of each reference time (SPEC 5.6), one line per case, coloured by EOS x viscosity pair.".to_owned(),
+        caption: "Overlap error of each reference time (docs/metric.md §5.6), one line per case, coloured by EOS x viscosity pair.".to_owned(),
     }
 }
 

@@ -251,11 +251,11 @@ pub(super) fn best_answer(study: &Study) -> Vec<String> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::inputs::{CaseMetrics, TimeMetrics};
     use crate::study::varying_axes;
     use crate::table::StudyRow;
     use serde_json::{Value, json};
     use std::path::PathBuf;
+    use wetbed_postproc::{Metrics, TimeMetrics};
 
     /// A finished case with `params`, a mean error, a noise and fronts
     /// (sim, exp) at t_exp = 0.2 and 0.3 s.
@@ -290,10 +290,10 @@ mod tests {
                 t_exp: vec![0.2, 0.3],
             },
             post_dir: PathBuf::new(),
-            metrics: Some(CaseMetrics {
-                mean_error: Some(error),
+            metrics: Some(Metrics {
+                mean_error: error,
                 per_time,
-                ..CaseMetrics::default()
+                ..Metrics::default()
             }),
             run: None,
         }

@@ -241,7 +241,8 @@ pub fn write_synthetic_study(dir: &Path) -> Vec<StudyRow> {
         let metrics = json!({
             "mean_error": mean_error, "per_time": per_time, "shift": SHIFT, "grid_spacing": 0.002,
             "reference": "spheric-d38", "arc_radius": 0.01, "dummy_spacing": 0.003,
-            "wetbed_version": "0.1.0", "window": [0.3, 1.6, 0.0, 0.3]
+            "d0": 0.038 / case.res as f64, "wetbed_version": "0.1.0",
+            "window": [0.3, 1.6, 0.0, 0.3]
         });
         fs::write(post.join("metrics.json"), metrics.to_string()).unwrap();
         rows.push(StudyRow {

@@ -4,7 +4,7 @@ use super::{EquationOfState, compression};
 
 /// Slope S1 of the u_s-u_p curve for water (Table 1).
 ///
-/// Misprint fix (SPEC section 3): Table 1 prints S1 = 1979; that is 1.979
+/// Misprint fix (docs/model.md §3): Table 1 prints S1 = 1979; that is 1.979
 /// (with 1979 the denominator of Eq. (8) vanishes at 0.05 % compression).
 pub const TABLE1_S1: f64 = 1.979;
 /// S2 of Table 1.

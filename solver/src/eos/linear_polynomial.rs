@@ -8,7 +8,7 @@ pub const PAPER_K: f64 = 2.0;
 /// Linear polynomial EOS, Eq. (10), with C5 = C6 = C7 = 0 (no energy term):
 /// P = C1 + C2 mu + C3 mu^2 + C4 mu^3.
 ///
-/// Misprint fix (SPEC section 3): Eq. (11) prints C3 = C1 (2k - 1) and
+/// Misprint fix (docs/model.md §3): Eq. (11) prints C3 = C1 (2k - 1) and
 /// C4 = C1 (k - 1)(3k - 1), which vanish with C1 = 0; the paper's indices
 /// are shifted by one from LS-DYNA's C0..C6, and the intended constants are
 /// C3 = C2 (2k - 1), C4 = C2 (k - 1)(3k - 1).

@@ -1,4 +1,4 @@
-//! Equations of state P(rho) (SPEC section 3): one trait, one file per law.
+//! Equations of state P(rho) (docs/model.md §3): one trait, one file per law.
 //!
 //! All laws are written in mu_D = rho/rho0 - 1 and return the pressure in Pa
 //! and the sound speed c = sqrt(dP/drho) in m/s.

@@ -1,4 +1,4 @@
-//! Time integration (SPEC section 2): one trait, one file per scheme.
+//! Time integration (docs/model.md §2): one trait, one file per scheme.
 //!
 //! Both schemes are built from the simulation's stages: the continuity pass
 //! and the density kick (rho, h), the momentum pass and the velocity kick

@@ -3,7 +3,7 @@
 use super::Integrator;
 use crate::simulation::Simulation;
 
-/// Symplectic Euler (SPEC section 2): rho and h advanced with the rates at
+/// Symplectic Euler (docs/model.md §2): rho and h advanced with the rates at
 /// step n, v with the forces of step n (evaluated with the new pressure),
 /// then x with the new v. Two passes of the pair loop per step; the second
 /// replays the pairs of the first (h is advanced after it).

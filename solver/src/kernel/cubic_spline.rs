@@ -5,7 +5,7 @@ use std::f64::consts::PI;
 
 /// Normalisation of the 2D cubic spline, C_2D = 10 / (7 pi).
 ///
-/// Misprint fix (SPEC section 2): the paper prints C_2D = 45/(14 pi), which
+/// Misprint fix (docs/model.md §2.1, M1): the paper prints C_2D = 45/(14 pi), which
 /// with theta of Eq. (5) does not integrate to 1; 10/(7 pi) does (the test
 /// `integrates_to_one_over_the_plane` proves it). The 1D and 3D constants
 /// that normalise are 2/3 and 1/pi.

@@ -51,6 +51,11 @@ pub const FORMAT_VERSION: u32 = 1;
 /// Bytes before the payload: magic, version, payload length.
 const HEADER_LEN: usize = 8 + 4 + 8;
 
+/// Bytes a checkpoint takes per particle: `id` 4, `kind` 1, nine particle
+/// fields, four rates and the neighbour list's x, y, h at 8 each (checked
+/// against a written checkpoint by a test). A study's disk estimate uses it.
+pub const BYTES_PER_PARTICLE: u64 = 4 + 1 + (9 + 4 + 3) * 8;
+
 /// A run's checkpoint: where the run loop was and the simulation's state.
 #[derive(Debug, Clone)]
 pub struct Checkpoint {
@@ -451,6 +456,27 @@ mod tests {
         for _ in 0..n {
             sim.step(f64::INFINITY).unwrap();
         }
+    }
+
+    /// Two checkpoints of the same case at two resolutions (the header the
+    /// same length): the size grows by [`BYTES_PER_PARTICLE`] a particle.
+    #[test]
+    fn bytes_per_particle_is_what_a_checkpoint_takes() {
+        let dir = tempfile::tempdir().unwrap();
+        let size_and_count = |res: u32| {
+            let case = CaseConfig { res, ..case() };
+            let mut sim = Simulation::new(&case, &Geometry::of_case(&case)).unwrap();
+            // After a step, so the neighbour list (part of the state) is built.
+            steps(&mut sim, 1);
+            let path = dir.path().join(format!("{CHECKPOINT_FILE}-{res}"));
+            sim.checkpoint(&case, 0, 0.0).write(&path).unwrap();
+            let size = std::fs::metadata(&path).unwrap().len();
+            (size, sim.particles.id.len() as u64)
+        };
+        let (small, n_small) = size_and_count(2);
+        let (large, n_large) = size_and_count(3);
+        assert_eq!((large - small) / (n_large - n_small), BYTES_PER_PARTICLE);
+        assert_eq!((large - small) % (n_large - n_small), 0);
     }
 
     /// 40 steps, a checkpoint through a file, 40 more from the restored

@@ -1,5 +1,5 @@
 //! Dynamic boundary particles (Crespo, Gomez-Gesteira and Dalrymple 2007),
-//! beyond the paper (SPEC section 4).
+//! beyond the paper (docs/model.md §4).
 //!
 //! The walls are layers of particles on the fluid's lattice spacing behind
 //! the bed, the tank's back wall, the end wall and (both faces) the gate

@@ -1,4 +1,4 @@
-//! Wall models (SPEC section 4): one trait, one file per model.
+//! Wall models (docs/model.md §4): one trait, one file per model.
 //!
 //! The first model is the paper's penalty node-to-surface contact
 //! ([`PenaltyContact`]); the second, dynamic boundary particles

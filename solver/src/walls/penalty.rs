@@ -4,7 +4,7 @@ use super::{WallModel, through_gate};
 use crate::geometry::{Gate, WallLine};
 
 /// Penalty node-to-surface contact between the fluid particles (slave
-/// nodes) and rigid wall segments (master surface), SPEC section 4.
+/// nodes) and rigid wall segments (master surface), docs/model.md §4.
 ///
 /// Each wall is a straight line of segments of length `wall_scale * d0`. A
 /// particle closer to a wall than the contact distance d0/2 feels a spring

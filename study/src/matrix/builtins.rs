@@ -6,7 +6,7 @@ use wetbed_solver::constants::{GRAVITY, TANK_DEPTH};
 use super::*;
 
 /// 10 sqrt(g H) for the tank depth H = 0.15 m, g = 9.81 m/s^2: the usual
-/// weakly compressible reduced speed of sound (SPEC section 3), m/s.
+/// weakly compressible reduced speed of sound (docs/model.md §3), m/s.
 pub fn reduced_c0() -> f64 {
     10.0 * (GRAVITY * TANK_DEPTH).sqrt()
 }
@@ -63,7 +63,7 @@ fn paper(depth: f64, t_end: f64, reference: Option<&str>) -> Matrix {
 }
 
 /// The Courant number of the paper's matrices: the paper runs LS-DYNA with
-/// C_CFL near 1 (SPEC section 2); 0.9 keeps a margin for the first-order
+/// C_CFL near 1 (docs/model.md §2); 0.9 keeps a margin for the first-order
 /// scheme. Checked stable at res 4 with the physical c0 (q = (0.1, 0), wall
 /// scale 2, dynamic h, to 0.1 s); at 0.3, the solver's default, the
 /// physical-c0 cases take three times as many steps.

@@ -52,7 +52,7 @@ pub struct Bi4Case {
     pub first_fluid_id: u64,
 }
 
-/// Tait's equation of state (Monaghan 1994; SPEC section 3, beyond the
+/// Tait's equation of state (Monaghan 1994; docs/model.md §3, beyond the
 /// paper): P = B ((rho / rho0)^gamma - 1), Pa, with B = c0^2 rho0 / gamma
 /// (DualSPHysics stores B itself).
 pub fn tait_pressure(rho: f64, rho0: f64, b: f64, gamma: f64) -> f64 {
