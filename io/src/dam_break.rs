@@ -12,3 +12,6 @@ pub const TANK_LENGTH: f64 = 0.38;
 
 /// Water depth in the tank at rest, H, m.
 pub const TANK_DEPTH: f64 = 0.15;
+
+/// Density of the water at rest, rho0, kg/m^3.
+pub const WATER_DENSITY: f64 = 1000.0;

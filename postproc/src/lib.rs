@@ -51,6 +51,7 @@ pub mod noise;
 mod output;
 mod overlap;
 mod pipeline;
+pub mod pressure;
 pub mod read;
 mod snapshot;
 mod stages;

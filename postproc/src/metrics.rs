@@ -7,6 +7,7 @@ use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
+use crate::pressure::BoundaryPressures;
 use crate::{Floor, PostError};
 
 /// One profile time in `metrics.json`.
@@ -41,6 +42,10 @@ pub struct TimeMetrics {
     /// Overlap error against the profile moved up by the profile offset.
     #[serde(default)]
     pub error_up: Option<f64>,
+    /// The particle pressures near the walls and on the free surface of
+    /// the state compared (absent in files written before them).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub pressure: Option<BoundaryPressures>,
 }
 
 /// One point of the `--shift auto` scan.

@@ -4,6 +4,7 @@
 use crate::metrics::{Metrics, ShiftPoint, TimeMetrics};
 use crate::output;
 use crate::overlap::{DEFAULT_PROFILE_OFFSET, error_band, offset_profile};
+use crate::pressure::BoundaryPressures;
 use crate::read::{RunSource, SourceOptions};
 use crate::stages::{SnapshotPost, SurfaceParams, process_snapshot};
 use crate::{
@@ -485,6 +486,8 @@ struct Compared {
     t_dump: Option<f64>,
     post: SnapshotPost,
     error: OverlapError,
+    /// With the flow fields only (the final pass, not the shift scan).
+    pressure: Option<BoundaryPressures>,
 }
 
 fn compare_with_profile(
@@ -498,13 +501,16 @@ fn compare_with_profile(
 ) -> Result<Compared, PostError> {
     let t_sim = profile.time - shift;
     let state = state_at(source, t_sim, tolerance)?;
-    let post = process_snapshot(
-        &state.snapshot,
-        &source.walls_at(t_sim),
-        params,
-        spec,
-        with_fields,
-    )?;
+    let walls = source.walls_at(t_sim);
+    let post = process_snapshot(&state.snapshot, &walls, params, spec, with_fields)?;
+    let pressure = with_fields.then(|| {
+        BoundaryPressures::of(
+            &state.snapshot,
+            &post.boundary,
+            &walls,
+            params.particle_reach,
+        )
+    });
     let error = overlap_error(
         spec,
         &post.grid.fluid,
@@ -516,6 +522,7 @@ fn compare_with_profile(
         t_dump: state.dump.map(|k| source.dumps[k].time),
         post,
         error,
+        pressure,
     })
 }
 
@@ -571,6 +578,7 @@ fn post_one_time(
         t_dump,
         post,
         error: e,
+        pressure,
     } = compare_with_profile(
         source,
         profile,
@@ -620,6 +628,7 @@ fn post_one_time(
         front_exp,
         error_down: offset_error(-opts.profile_offset),
         error_up: offset_error(opts.profile_offset),
+        pressure,
     })
 }
 

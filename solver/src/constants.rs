@@ -1,9 +1,9 @@
 //! Physical and geometric constants of the case (docs/model.md §1), SI units.
 
-/// Reference density of water rho0, kg/m^3.
-pub const RHO0: f64 = 1000.0;
 /// Gravitational acceleration g, m/s^2 (acting in -y).
 pub use wetbed_io::dam_break::GRAVITY;
+/// Reference density of water rho0, kg/m^3.
+pub use wetbed_io::dam_break::WATER_DENSITY as RHO0;
 /// Number of space dimensions.
 pub const DIM: usize = 2;
 
