@@ -1,13 +1,18 @@
-//! The solver benchmark: the res-10 case for a fixed number of steps.
+//! The solver benchmarks: the pair rate of the res-10 case for a fixed
+//! number of steps ([`bench`], `wetbed bench solver`), and the time to
+//! solution of whole cases to a short end time, output included
+//! ([`bench_case`], `wetbed bench case`).
 
+use std::path::Path;
 use std::time::Instant;
 
 use serde::Serialize;
 
-use crate::config::CaseConfig;
+use crate::config::{CaseConfig, EosKind, Preset, WallKind};
 use crate::counters::Counters;
 use crate::error::SolverError;
 use crate::geometry::Geometry;
+use crate::run::{NoProgress, run_case};
 use crate::simulation::Simulation;
 
 /// What to measure.
@@ -89,15 +94,17 @@ fn process_cpu_s() -> Option<f64> {
     Some((utime + stime) / USER_HZ)
 }
 
+/// A rayon pool of `threads` threads.
+fn pool(threads: usize) -> Result<rayon::ThreadPool, SolverError> {
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .map_err(|e| SolverError::Unsupported(format!("cannot start {threads} threads: {e}")))
+}
+
 /// Runs the benchmark on its own rayon pool of `threads` threads.
 pub fn bench(config: &BenchConfig) -> Result<BenchReport, SolverError> {
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(config.threads)
-        .build()
-        .map_err(|e| {
-            SolverError::Unsupported(format!("cannot start {} threads: {e}", config.threads))
-        })?;
-    pool.install(|| {
+    pool(config.threads)?.install(|| {
         let mut sim = Simulation::new(&config.case, &Geometry::of_case(&config.case))?;
         for _ in 0..config.warmup_steps {
             sim.step(f64::INFINITY)?;
@@ -130,6 +137,118 @@ pub fn bench(config: &BenchConfig) -> Result<BenchReport, SolverError> {
                 .filter(|&c| c > 0.0)
                 .map(|c| counters.pairs as f64 / c),
             counters,
+        })
+    })
+}
+
+/// The cases of `wetbed bench case`: the two whose time to solution
+/// matters most, at d = 38 mm (the shipped experiment's depth).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum BenchCase {
+    /// `wetbed run --preset modern --depth 0.038 --res 10`: Tait, c0 =
+    /// 20 sqrt(g H), DBC walls, Fourtakas delta-SPH, leap-frog, CFL 0.2
+    /// (about 10,400 particles with the wall layers).
+    ModernDbc,
+    /// The paper's model at the physical c0, res 4: Morris EOS, q = (0.1,
+    /// 0), penalty walls, c0 = 1484 m/s, CFL 0.9 (the paper matrices'),
+    /// symplectic Euler (1,314 particles).
+    PhysicalC0,
+}
+
+impl BenchCase {
+    /// Both, in the order the bench runs them.
+    pub const ALL: [BenchCase; 2] = [BenchCase::ModernDbc, BenchCase::PhysicalC0];
+
+    /// The name the bench reports.
+    pub fn name(self) -> &'static str {
+        match self {
+            BenchCase::ModernDbc => "modern-dbc-d38-res10",
+            BenchCase::PhysicalC0 => "physical-c0-d38-res4",
+        }
+    }
+
+    /// The case, run to `t_end` (s).
+    pub fn case(self, t_end: f64) -> CaseConfig {
+        let mut case = CaseConfig {
+            depth: 0.038,
+            t_end,
+            ..CaseConfig::default()
+        };
+        match self {
+            BenchCase::ModernDbc => {
+                Preset::Modern.apply(&mut case);
+                case.res = 10;
+            }
+            BenchCase::PhysicalC0 => {
+                case.res = 4;
+                case.eos = EosKind::Morris;
+                (case.q1, case.q2) = (0.1, 0.0);
+                case.walls = WallKind::Penalty;
+                case.c0 = 1484.0;
+                case.cfl = 0.9;
+            }
+        }
+        case
+    }
+}
+
+/// The figures of one case run by [`bench_case`].
+#[derive(Debug, Clone, Serialize)]
+pub struct CaseBenchReport {
+    /// [`BenchCase::name`].
+    pub case: String,
+    /// Rayon threads used.
+    pub threads: usize,
+    /// Particles (fluid, wall and gate).
+    pub particles: usize,
+    /// End time, s.
+    pub t_end: f64,
+    /// Steps taken.
+    pub steps: u64,
+    /// Wall time of the run (set-up, steps and output), s.
+    pub wall_s: f64,
+    /// Steps per second of wall time.
+    pub steps_per_s: f64,
+    /// Wall time per particle and step, microseconds.
+    pub us_per_particle_step: f64,
+    /// CPU time (user + system, all threads) of the run, s (Linux; see
+    /// [`BenchReport::cpu_s`]).
+    pub cpu_s: Option<f64>,
+    /// Where the time went (output included).
+    pub counters: Counters,
+}
+
+/// Runs `case` from t = 0 to its end time with [`run_case`] (dumps,
+/// probe and run.json into `out_dir`, as a real run) on its own rayon pool
+/// of `threads` threads, and reports its speed and stage timers.
+pub fn bench_case(
+    case: BenchCase,
+    t_end: f64,
+    threads: usize,
+    out_dir: &Path,
+) -> Result<CaseBenchReport, SolverError> {
+    pool(threads)?.install(|| {
+        let cpu_before = process_cpu_s();
+        let start = Instant::now();
+        let summary = run_case(&case.case(t_end), out_dir, &mut NoProgress)?;
+        let wall_s = start.elapsed().as_secs_f64();
+        let cpu_s = process_cpu_s()
+            .zip(cpu_before)
+            .map(|(after, before)| after - before);
+        let c = summary.particles;
+        let particles = c.fluid + c.wall + c.gate;
+        let particle_steps = (particles as u64 * summary.steps).max(1) as f64;
+        Ok(CaseBenchReport {
+            case: case.name().to_string(),
+            threads,
+            particles,
+            t_end,
+            steps: summary.steps,
+            wall_s,
+            steps_per_s: summary.steps as f64 / wall_s,
+            us_per_particle_step: 1e6 * wall_s / particle_steps,
+            cpu_s,
+            counters: summary.counters,
         })
     })
 }

@@ -5,7 +5,7 @@ use std::time::Instant;
 use serde::Serialize;
 
 /// Accumulated wall time per stage and work counts.
-#[derive(Debug, Clone, Copy, Default, Serialize)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
 pub struct Counters {
     /// Staleness checks of the neighbour list, and its rebuilds (cell sort and list), s.
     pub neighbour_search_s: f64,
@@ -19,6 +19,9 @@ pub struct Counters {
     pub integration_s: f64,
     /// Blow-up checks, s.
     pub checks_s: f64,
+    /// Output: probe samples, dumps, run.json and checkpoints, s (timed by
+    /// [`crate::run_case`] only; 0 for a bare [`crate::Simulation`]).
+    pub output_s: f64,
     /// Neighbour-list builds (each with a cell sort).
     pub neighbour_builds: u64,
     /// Rate evaluations (pair loops run).
@@ -38,6 +41,7 @@ impl Counters {
             + self.walls_s
             + self.integration_s
             + self.checks_s
+            + self.output_s
     }
 }
 
@@ -52,6 +56,7 @@ impl std::ops::Sub for Counters {
             walls_s: self.walls_s - before.walls_s,
             integration_s: self.integration_s - before.integration_s,
             checks_s: self.checks_s - before.checks_s,
+            output_s: self.output_s - before.output_s,
             neighbour_builds: self.neighbour_builds - before.neighbour_builds,
             evaluations: self.evaluations - before.evaluations,
             pairs: self.pairs - before.pairs,

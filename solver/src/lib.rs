@@ -15,7 +15,7 @@
 //! one pair loop ([`rates`]) that gives every rate, on rayon threads with
 //! results that do not depend on the thread count; and the output of a run
 //! ([`run_case`]: Parquet dumps, optional VTK, `probe.csv`, `run.json`, all
-//! atomic).
+//! atomic), and what a case costs before it runs ([`cost`]).
 //!
 //! It never touches post-processing, reference data, figures or the
 //! command line, and depends on no other wetbed crate but `wetbed-io` (the
@@ -27,6 +27,7 @@
 pub mod bench;
 pub mod config;
 pub mod constants;
+pub mod cost;
 pub mod counters;
 pub mod diffusion;
 pub mod eos;

@@ -18,6 +18,7 @@
 
 use rayon::prelude::*;
 
+use crate::constants::GRAVITY;
 use crate::diffusion::{DensityDiffusion, NoDiffusion};
 use crate::kernel::Kernel;
 use crate::neighbours::{BLOCK, NeighbourList};
@@ -37,6 +38,8 @@ pub struct PairData {
     pub vy: f64,
     /// Smoothing length, m.
     pub h: f64,
+    /// 1/h, 1/m.
+    pub inv_h: f64,
     /// Mass, kg/m.
     pub m: f64,
     /// Volume m/rho, m^2.
@@ -104,6 +107,12 @@ pub trait PairInteraction: Sync {
     type Sum: Default + Copy + Send;
     /// Adds pair (i, j) to i's sum: `me` is i, `o` is j.
     fn add(&self, me: &PairData, o: &PairData, pair: &Pair, sum: &mut Self::Sum);
+    /// True when particle `me` gets no sum from this interaction (its sum
+    /// stays the default): decided once per particle, never per pair.
+    #[inline(always)]
+    fn skips(&self, _me: &PairData) -> bool {
+        false
+    }
 }
 
 /// Continuity, Eq. (1), the velocity divergence of Eq. (17) and the
@@ -128,14 +137,30 @@ pub struct DivergenceSums {
     pub diffusion: f64,
 }
 
+/// v_ij . grad_i W_ij of one pair, 1/s: the pair term of Eq. (1) (times
+/// m_j / rho_j) and of the velocity divergence of Eq. (17) (times m_j).
+/// `me` is i, `o` is j; `pair.f` = (dW/dr)/r, so grad_i W_ij = x_ij f.
+#[inline(always)]
+pub fn velocity_divergence_term(me: &PairData, o: &PairData, pair: &Pair) -> f64 {
+    ((me.vx - o.vx) * pair.dx + (me.vy - o.vy) * pair.dy) * pair.f
+}
+
+/// Eq. (1), the SPH continuity equation: drho_i/dt = rho_i sum_j (m_j /
+/// rho_j) v_ij . grad_i W_ij, kg/(m^3 s), from the pair sum
+/// `sums.vol_div` (1/s), plus the density-diffusion part `sums.diffusion`
+/// (zero without delta-SPH). `rho` is rho_i, kg/m^3.
+#[inline(always)]
+pub fn density_rate(rho: f64, sums: &DivergenceSums) -> f64 {
+    rho * sums.vol_div + sums.diffusion
+}
+
 impl<D: DensityDiffusion> PairInteraction for Continuity<D> {
     type Sum = DivergenceSums;
+    /// Wall-wall pairs are not in the neighbour list (they add nothing), so
+    /// every pair here has a fluid particle.
     #[inline(always)]
     fn add(&self, me: &PairData, o: &PairData, pair: &Pair, s: &mut DivergenceSums) {
-        if !(me.fluid || o.fluid) {
-            return;
-        }
-        let v_grad = ((me.vx - o.vx) * pair.dx + (me.vy - o.vy) * pair.dy) * pair.f;
+        let v_grad = velocity_divergence_term(me, o, pair);
         s.vol_div += o.vol * v_grad;
         s.mass_div += o.m * v_grad;
         if me.fluid && o.fluid {
@@ -163,45 +188,79 @@ pub struct ForceSums {
     pub pairs: u32,
 }
 
+/// The pair term of Eq. (15) with the viscosity of Eq. (13)-(14):
+/// m_j ((P_i + P_j)/(rho_i rho_j) + Pi_ij) grad_i W_ij / x_ij, 1/s^2 (the
+/// pressure part as split by [`PressureSplit`]); pair (i, j) adds minus this
+/// times x_ij to dv_i/dt. `me` is i, `o` is j.
+#[inline(always)]
+pub fn momentum_term(
+    viscosity: ViscosityCoefficients,
+    me: &PairData,
+    o: &PairData,
+    pair: &Pair,
+) -> f64 {
+    let Pair { dx, dy, r2, h, f } = *pair;
+    let vr = (me.vx - o.vx) * dx + (me.vy - o.vy) * dy;
+    let pi = monaghan_viscosity(
+        viscosity,
+        vr,
+        r2,
+        h,
+        0.5 * (me.c + o.c),
+        0.5 * (me.rho + o.rho),
+    );
+    let pressure = me.alpha * o.beta + me.gamma * o.delta;
+    o.m * (pressure + pi) * f
+}
+
+/// Eq. (15), the momentum equation: dv_i/dt = -sum_j m_j ((P_i +
+/// P_j)/(rho_i rho_j) + Pi_ij) grad_i W_ij + g, m/s^2, from the pair sum
+/// `sums` (the sum with its minus sign, m/s^2), plus the acceleration the
+/// walls exert (`wall`, m/s^2; zero for dynamic boundary particles, which
+/// act through the pair sum). g points down: -9.81 m/s^2 in y.
+#[inline(always)]
+pub fn acceleration(sums: &ForceSums, wall: [f64; 2]) -> [f64; 2] {
+    [sums.ax + wall[0], sums.ay + wall[1] - GRAVITY]
+}
+
 impl PairInteraction for Momentum {
     type Sum = ForceSums;
     #[inline(always)]
     fn add(&self, me: &PairData, o: &PairData, pair: &Pair, s: &mut ForceSums) {
-        // Wall particles are never accelerated: skip their sums.
-        if !me.fluid {
-            return;
-        }
-        let Pair { dx, dy, r2, h, f } = *pair;
-        let vr = (me.vx - o.vx) * dx + (me.vy - o.vy) * dy;
-        let pi = monaghan_viscosity(
-            self.viscosity,
-            vr,
-            r2,
-            h,
-            0.5 * (me.c + o.c),
-            0.5 * (me.rho + o.rho),
-        );
-        let pressure = me.alpha * o.beta + me.gamma * o.delta;
-        let coef = o.m * (pressure + pi) * f;
-        s.ax -= coef * dx;
-        s.ay -= coef * dy;
+        let coef = momentum_term(self.viscosity, me, o, pair);
+        s.ax -= coef * pair.dx;
+        s.ay -= coef * pair.dy;
         s.pairs += 1;
+    }
+    /// Wall particles are never accelerated: they get no sums.
+    #[inline(always)]
+    fn skips(&self, me: &PairData) -> bool {
+        !me.fluid
     }
 }
 
-/// The kernel factor f of every candidate slot of the [`NeighbourList`]
-/// at the positions and smoothing lengths of the last computing pass (0 for
-/// a candidate outside the support), so that a second pass over the same
-/// state replays them instead of evaluating the kernel again (same pairs,
-/// same order: the sums are bit-identical).
+/// The pairs within the support found by the last evaluating pass, with
+/// their kernel factors, at the positions and smoothing lengths of that
+/// pass, so that later passes over the same state replay them instead of
+/// walking every candidate and evaluating the kernel again (same pairs, same
+/// order, same factors: the sums are bit-identical to an evaluation).
+///
+/// Particle i's pairs sit in the first `count[i]` slots of its candidate
+/// range of the [`NeighbourList`] (a particle has at most as many pairs as
+/// candidates), so blocks of particles fill disjoint slices in parallel.
 #[derive(Debug, Clone, Default)]
 pub struct PairCache {
+    /// Neighbour j of each recorded pair.
+    j: Vec<u32>,
+    /// grad_i W_ij / x_ij of each recorded pair, 1/m^4.
     f: Vec<f64>,
+    /// Pairs recorded per particle.
+    count: Vec<u32>,
     valid: bool,
 }
 
 impl PairCache {
-    /// Forgets the factors (after a drift, a change of h or a new list).
+    /// Forgets the pairs (after a drift, a change of h or a new list).
     pub fn invalidate(&mut self) {
         self.valid = false;
     }
@@ -213,8 +272,9 @@ impl PairCache {
 
 /// Runs one pass of the pair loop over all particles (in parallel on the
 /// current rayon pool, in blocks of [`BLOCK`] particles) and writes each
-/// particle's sum into `out`. With a valid `cache` the kernel factors are
-/// replayed from it; otherwise they are evaluated and recorded.
+/// particle's sum into `out`. With a valid `cache` the pairs and their
+/// kernel factors are replayed from it; otherwise the candidates are walked,
+/// and the pairs within the support recorded.
 pub fn pair_sums<K: Kernel, I: PairInteraction>(
     kernel: &K,
     list: &NeighbourList,
@@ -224,59 +284,75 @@ pub fn pair_sums<K: Kernel, I: PairInteraction>(
     cache: &mut PairCache,
 ) {
     let replay = cache.valid;
+    cache.j.resize(list.slots(), 0);
     cache.f.resize(list.slots(), 0.0);
-    let blocks = slot_blocks(list, &mut cache.f, data.len());
+    cache.count.resize(data.len(), 0);
+    let blocks = slot_blocks(list, &mut cache.j, &mut cache.f, data.len());
     out.par_chunks_mut(BLOCK)
+        .zip(cache.count.par_chunks_mut(BLOCK))
         .zip(blocks)
         .enumerate()
-        .for_each(|(b, (sums, fs))| {
+        .for_each(|(b, ((sums, counts), (js, fs)))| {
             let first = b * BLOCK;
             let base = list.offset(first);
-            for (k, s) in sums.iter_mut().enumerate() {
+            for (k, (s, count)) in sums.iter_mut().zip(counts).enumerate() {
                 let i = first + k;
-                let f = &mut fs[list.offset(i) - base..list.offset(i + 1) - base];
-                let js = list.candidates(i);
-                *s = if replay {
-                    replay_pairs(data, interaction, i, js, f)
+                let slots = list.offset(i) - base..list.offset(i + 1) - base;
+                let (js, fs) = (&mut js[slots.clone()], &mut fs[slots]);
+                if replay {
+                    let n = *count as usize;
+                    *s = replay_pairs(data, interaction, i, &js[..n], &fs[..n]);
                 } else {
-                    evaluate_pairs(kernel, data, interaction, i, js, f)
-                };
+                    let (sum, n) =
+                        evaluate_pairs(kernel, data, interaction, i, list.candidates(i), js, fs);
+                    (*s, *count) = (sum, n as u32);
+                }
             }
         });
     cache.valid = true;
 }
 
-/// The per-slot cache split at block boundaries: block b holds the slots of
+/// The per-slot arrays split at block boundaries: block b holds the slots of
 /// particles b BLOCK .. (b + 1) BLOCK.
-fn slot_blocks<'a>(list: &NeighbourList, mut rest: &'a mut [f64], n: usize) -> Vec<&'a mut [f64]> {
+fn slot_blocks<'a>(
+    list: &NeighbourList,
+    mut js: &'a mut [u32],
+    mut fs: &'a mut [f64],
+    n: usize,
+) -> Vec<(&'a mut [u32], &'a mut [f64])> {
     let mut blocks = Vec::with_capacity(n.div_ceil(BLOCK));
     let mut done = 0;
     for b in 0..n.div_ceil(BLOCK) {
         let end = list.offset(((b + 1) * BLOCK).min(n));
-        let (head, tail) = std::mem::take(&mut rest).split_at_mut(end - done);
-        blocks.push(head);
-        rest = tail;
+        let (j_head, j_tail) = std::mem::take(&mut js).split_at_mut(end - done);
+        let (f_head, f_tail) = std::mem::take(&mut fs).split_at_mut(end - done);
+        blocks.push((j_head, f_head));
+        (js, fs) = (j_tail, f_tail);
         done = end;
     }
     blocks
 }
 
-/// The sum of particle i over its candidates `js`: the body of the pair
-/// loop. Evaluates the kernel factor of each candidate within the support
-/// and records it in `fs` (0 outside).
+/// The sum of particle i over its candidates `candidates`: the body of the
+/// pair loop. Evaluates the kernel factor of each candidate within the
+/// support, records the pair in the first slots of `js` and `fs` and
+/// returns the sum and the number of pairs recorded.
 #[inline]
 fn evaluate_pairs<K: Kernel, I: PairInteraction>(
     kernel: &K,
     data: &[PairData],
     interaction: &I,
     i: usize,
-    js: &[u32],
+    candidates: &[u32],
+    js: &mut [u32],
     fs: &mut [f64],
-) -> I::Sum {
+) -> (I::Sum, usize) {
     let me = &data[i];
     let support = kernel.support_factor();
+    let adds = !interaction.skips(me);
     let mut s = I::Sum::default();
-    for (&j, f) in js.iter().zip(fs) {
+    let mut n = 0;
+    for &j in candidates {
         let o = &data[j as usize];
         let dx = me.x - o.x;
         let dy = me.y - o.y;
@@ -284,27 +360,21 @@ fn evaluate_pairs<K: Kernel, I: PairInteraction>(
         let h = 0.5 * (me.h + o.h);
         let reach = support * h;
         if r2 >= reach * reach {
-            *f = 0.0;
             continue;
         }
-        *f = kernel.gradient_factor(r2.sqrt(), h);
-        interaction.add(
-            me,
-            o,
-            &Pair {
-                dx,
-                dy,
-                r2,
-                h,
-                f: *f,
-            },
-            &mut s,
-        );
+        // hbar = h_i exactly when h_j = h_i: the division is done once.
+        let inv_h = if o.h == me.h { me.inv_h } else { 1.0 / h };
+        let f = kernel.gradient_factor_of_inverse(r2.sqrt(), inv_h);
+        (js[n], fs[n]) = (j, f);
+        n += 1;
+        if adds {
+            interaction.add(me, o, &Pair { dx, dy, r2, h, f }, &mut s);
+        }
     }
-    s
+    (s, n)
 }
 
-/// The sum of particle i over the recorded factors (0: outside the support).
+/// The sum of particle i over its recorded pairs.
 #[inline]
 fn replay_pairs<I: PairInteraction>(
     data: &[PairData],
@@ -315,10 +385,10 @@ fn replay_pairs<I: PairInteraction>(
 ) -> I::Sum {
     let me = &data[i];
     let mut s = I::Sum::default();
+    if interaction.skips(me) {
+        return s;
+    }
     for (&j, &f) in js.iter().zip(fs) {
-        if f == 0.0 {
-            continue;
-        }
         let o = &data[j as usize];
         let dx = me.x - o.x;
         let dy = me.y - o.y;
@@ -332,4 +402,210 @@ fn replay_pairs<I: PairInteraction>(
         interaction.add(me, o, &pair, &mut s);
     }
     s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::kernel::CubicSpline;
+    use crate::neighbours::CellGrid;
+    use crate::particles::{Particles, kind};
+
+    const D0: f64 = 0.01;
+    const H: f64 = 1.2 * D0;
+
+    /// Two particles d0 apart along x: i at (d0, 0) at rest, j at (0, 0)
+    /// moving towards it at 1 m/s, both rho = 1000 kg/m^3, m = rho d0^2 =
+    /// 0.1 kg/m (V = 1e-4 m^2), P = 1000 Pa, c = 10 m/s, Paper split.
+    fn pair_by_hand() -> (PairData, PairData, Pair) {
+        let particle = |x: f64, vx: f64| {
+            let [alpha, beta, gamma, delta] = PressureSplit::Paper.factors(1000.0, 1000.0);
+            PairData {
+                x,
+                vx,
+                h: H,
+                inv_h: 1.0 / H,
+                m: 0.1,
+                vol: 1e-4,
+                rho: 1000.0,
+                c: 10.0,
+                alpha,
+                beta,
+                gamma,
+                delta,
+                fluid: true,
+                ..PairData::default()
+            }
+        };
+        let (me, o) = (particle(D0, 0.0), particle(0.0, 1.0));
+        // q = r / h = 1 / 1.2 < 1, so theta'(q)/q = -3 + 2.25 q = -1.125 and
+        // f = C_2D / h^4 (-1.125) = 0.454728408833987 / 2.0736e-8 (-1.125)
+        // = -2.4670595097330004e7 1/m^4 (Python floats).
+        let f = CubicSpline.gradient_factor(D0, H);
+        assert!((f / -2.467_059_509_733_000_4e7 - 1.0).abs() < 1e-14, "{f}");
+        let pair = Pair {
+            dx: D0,
+            dy: 0.0,
+            r2: D0 * D0,
+            h: H,
+            f,
+        };
+        (me, o, pair)
+    }
+
+    /// v_ij = (-1, 0), x_ij = (0.01, 0): v_ij . x_ij = -0.01 m^2/s, so
+    /// v_ij . grad_i W_ij = -0.01 f = 246,705.95097330003 1/(m^2 s);
+    /// Eq. (1): drho_i/dt = rho_i V_j (that) = 1000 (1e-4) 246,705.95 =
+    /// 24,670.595097330002 kg/(m^3 s) > 0: the pair closes, i is compressed.
+    #[test]
+    fn continuity_of_one_approaching_pair_by_hand() {
+        let (me, o, pair) = pair_by_hand();
+        let v_grad = velocity_divergence_term(&me, &o, &pair);
+        assert!(
+            (v_grad / 246_705.950_973_300_03 - 1.0).abs() < 1e-14,
+            "{v_grad}"
+        );
+        let mut sums = DivergenceSums::default();
+        Continuity::<NoDiffusion>::default().add(&me, &o, &pair, &mut sums);
+        assert!((sums.vol_div / 24.670_595_097_330_004 - 1.0).abs() < 1e-14);
+        // m_j (v_ij . grad W) = 0.1 (246,705.95) = 24,670.595 kg/(m^2 s).
+        assert!((sums.mass_div / 24_670.595_097_330_006 - 1.0).abs() < 1e-14);
+        assert_eq!(sums.diffusion, 0.0);
+        let drho = density_rate(me.rho, &sums);
+        assert!(
+            (drho / 24_670.595_097_330_002 - 1.0).abs() < 1e-14,
+            "{drho}"
+        );
+    }
+
+    /// Eq. (15) without viscosity: (P_i + P_j) / (rho_i rho_j) = 2000 / 1e6
+    /// = 2e-3 m^5/(kg s^2); dv_i/dt = -m_j (2e-3) f x_ij = -0.1 (2e-3)
+    /// (-2.4670595e7) (0.01) = +49.341190194660015 m/s^2 along x (i is pushed
+    /// away from j), and -g along y.
+    ///
+    /// With the Monaghan viscosity, linear coefficient 0.1: phi = h v.r /
+    /// (r^2 + 0.01 h^2) = 0.012 (-0.01) / (1e-4 + 1.44e-6) =
+    /// -1.1829652996845426, Pi = -0.1 c phi / rho = 1.1829652996845426e-3,
+    /// so dv_i/dt = 0.1 (2e-3 + Pi) 2.4670595e7 (0.01) = 78.52564811736902 m/s^2.
+    #[test]
+    fn momentum_of_one_approaching_pair_by_hand() {
+        let (me, o, pair) = pair_by_hand();
+        let momentum = |linear| Momentum {
+            viscosity: ViscosityCoefficients {
+                linear,
+                quadratic: 0.0,
+            },
+        };
+        for (linear, want) in [(0.0, 49.341_190_194_660_015), (0.1, 78.525_648_117_369_02)] {
+            let mut sums = ForceSums::default();
+            momentum(linear).add(&me, &o, &pair, &mut sums);
+            let [ax, ay] = acceleration(&sums, [0.0, 0.0]);
+            assert!((ax / want - 1.0).abs() < 1e-14, "q1 = {linear}: {ax}");
+            assert_eq!(ay, -GRAVITY);
+            assert_eq!(sums.pairs, 1);
+        }
+        // A wall particle i gets no sum; a wall's push adds to the pair's.
+        assert!(momentum(0.0).skips(&PairData { fluid: false, ..me }));
+        let sums = ForceSums {
+            ax: 1.0,
+            ay: 2.0,
+            pairs: 1,
+        };
+        assert_eq!(acceleration(&sums, [0.5, 20.0]), [1.5, 22.0 - GRAVITY]);
+    }
+
+    /// Replaying the recorded pairs gives the bits of an evaluation for both
+    /// interactions, on a jittered lattice with wall particles below it.
+    #[test]
+    fn a_replay_gives_the_bits_of_an_evaluation() {
+        let mut p = Particles::default();
+        let mut seed = 99u64;
+        let mut jitter = || {
+            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1);
+            ((seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5) * 0.2 * D0
+        };
+        for row in -3..10 {
+            for col in 0..12 {
+                let which = if row < 0 { kind::WALL } else { kind::FLUID };
+                let at = [
+                    (col as f64 + 0.5) * D0 + jitter(),
+                    (row as f64 + 0.5) * D0 + jitter(),
+                ];
+                p.push(which, at, 1000.0 + jitter(), H, 0.1);
+            }
+        }
+        let mut grid = CellGrid::default();
+        grid.rebuild(&mut p, 2.0 * H + 0.1 * D0);
+        let mut list = NeighbourList::default();
+        list.build(&grid, &p, 2.0, 0.1 * D0);
+        let data: Vec<PairData> = (0..p.len())
+            .map(|i| PairData {
+                x: p.x[i],
+                y: p.y[i],
+                vx: jitter() * 100.0,
+                vy: jitter() * 100.0,
+                h: p.h[i],
+                inv_h: 1.0 / p.h[i],
+                m: p.m[i],
+                vol: p.m[i] / p.rho[i],
+                rho: p.rho[i],
+                c: 10.0,
+                alpha: 1.0,
+                beta: 1e-3,
+                gamma: 1e-3,
+                delta: 1.0,
+                fluid: p.kind[i] == kind::FLUID,
+            })
+            .collect();
+        let momentum = Momentum {
+            viscosity: ViscosityCoefficients {
+                linear: 0.1,
+                quadratic: 1.0,
+            },
+        };
+        let continuity = Continuity::<NoDiffusion>::default();
+        let n = p.len();
+        let (mut evaluated, mut replayed) = (vec![ForceSums::default(); n], vec![]);
+        let mut cache = PairCache::default();
+        pair_sums(
+            &CubicSpline,
+            &list,
+            &data,
+            &momentum,
+            &mut evaluated,
+            &mut cache,
+        );
+        assert!(cache.is_valid());
+        replayed.resize(n, ForceSums::default());
+        pair_sums(
+            &CubicSpline,
+            &list,
+            &data,
+            &momentum,
+            &mut replayed,
+            &mut cache,
+        );
+        assert_eq!(evaluated, replayed);
+        let mut from_replay = vec![DivergenceSums::default(); n];
+        pair_sums(
+            &CubicSpline,
+            &list,
+            &data,
+            &continuity,
+            &mut from_replay,
+            &mut cache,
+        );
+        cache.invalidate();
+        let mut from_evaluation = vec![DivergenceSums::default(); n];
+        pair_sums(
+            &CubicSpline,
+            &list,
+            &data,
+            &continuity,
+            &mut from_evaluation,
+            &mut cache,
+        );
+        assert_eq!(from_replay, from_evaluation);
+        assert!(evaluated.iter().any(|s| s.pairs > 10));
+    }
 }

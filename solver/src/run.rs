@@ -4,6 +4,7 @@ use std::path::Path;
 use std::time::Instant;
 
 use crate::config::CaseConfig;
+use crate::counters::Counters;
 use crate::error::SolverError;
 use crate::geometry::Geometry;
 use crate::output::dump::write_parquet;
@@ -56,6 +57,9 @@ pub struct RunSummary {
     pub wall_time_s: f64,
     /// The dumps written, with their exact times.
     pub dumps: Vec<DumpEntry>,
+    /// Stage timers and counts of the simulation (of this process only, on
+    /// resume), with the output's time (`output_s`).
+    pub counters: Counters,
 }
 
 /// Interval between progress updates, s of wall time.
@@ -142,6 +146,14 @@ fn drive(
     let mut checkpoints = Checkpoints::new(case, sim.time(), out_dir);
     let mut probe = start_probe(case, &sim, out_dir)?;
     let mut last_report = start;
+    // Wall time of the output (probe samples, dumps, run.json, checkpoints), s.
+    let output_s = std::cell::Cell::new(0.0);
+    let timed = |f: &mut dyn FnMut() -> Result<(), SolverError>| {
+        let now = Instant::now();
+        let result = f();
+        output_s.set(output_s.get() + now.elapsed().as_secs_f64());
+        result
+    };
     let report = |sim: &Simulation, progress: &mut dyn ProgressSink| {
         let wall = wall();
         progress.update(&Progress {
@@ -162,18 +174,20 @@ fn drive(
             if due {
                 report(s, progress);
             }
-            if let Some(p) = probe.as_mut() {
-                p.sample_if_due(s);
-            }
-            if checkpoints.due(s) {
-                // The probe record first: a resumed run takes back its
-                // samples up to the checkpoint's time, so the record must
-                // never be older than the checkpoint (a kill between the
-                // two writes would lose samples).
-                write_probe(probe.as_ref(), out_dir)?;
-                checkpoints.write(s, index, wall())?;
-            }
-            Ok(())
+            timed(&mut || {
+                if let Some(p) = probe.as_mut() {
+                    p.sample_if_due(s);
+                }
+                if checkpoints.due(s) {
+                    // The probe record first: a resumed run takes back its
+                    // samples up to the checkpoint's time, so the record must
+                    // never be older than the checkpoint (a kill between the
+                    // two writes would lose samples).
+                    write_probe(probe.as_ref(), out_dir)?;
+                    checkpoints.write(s, index, wall())?;
+                }
+                Ok(())
+            })
         });
         if let Err(err) = stepped {
             write_probe(probe.as_ref(), out_dir)?;
@@ -184,17 +198,19 @@ fn drive(
             manifest.write(out_dir)?;
             return Err(err);
         }
-        let entry = dump_entry(index, sim.time());
-        let snapshot = Snapshot::of(&sim);
-        write_parquet(&out_dir.join(&entry.file), &snapshot)?;
-        if case.vtk {
-            write_vtp(&out_dir.join(format!("dumps/{index:05}.vtp")), &snapshot)?;
-        }
-        write_probe(probe.as_ref(), out_dir)?;
-        manifest.dumps.push(entry);
-        manifest.steps = sim.steps();
-        manifest.wall_time_s = wall();
-        manifest.write(out_dir)?;
+        timed(&mut || {
+            let entry = dump_entry(index, sim.time());
+            let snapshot = Snapshot::of(&sim);
+            write_parquet(&out_dir.join(&entry.file), &snapshot)?;
+            if case.vtk {
+                write_vtp(&out_dir.join(format!("dumps/{index:05}.vtp")), &snapshot)?;
+            }
+            write_probe(probe.as_ref(), out_dir)?;
+            manifest.dumps.push(entry);
+            manifest.steps = sim.steps();
+            manifest.wall_time_s = wall();
+            manifest.write(out_dir)
+        })?;
         report(&sim, progress);
     }
     manifest.status = RunStatus::Finished;
@@ -206,6 +222,10 @@ fn drive(
         steps: manifest.steps,
         wall_time_s: manifest.wall_time_s,
         dumps: manifest.dumps,
+        counters: Counters {
+            output_s: output_s.get(),
+            ..*sim.counters()
+        },
     })
 }
 

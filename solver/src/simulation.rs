@@ -18,7 +18,8 @@ use crate::kernel::{CubicSpline, Kernel, WendlandC2};
 use crate::neighbours::{CellGrid, NeighbourList};
 use crate::particles::{Particles, kind};
 use crate::rates::{
-    Continuity, DivergenceSums, ForceSums, Momentum, PairCache, PairData, PressureSplit, pair_sums,
+    Continuity, DivergenceSums, ForceSums, Momentum, PairCache, PairData, PressureSplit,
+    acceleration, density_rate, pair_sums,
 };
 use crate::shepard::{Shepard, ShepardSums, shepard_density};
 use crate::smoothing::SmoothingLength;
@@ -93,6 +94,9 @@ pub struct Simulation {
     /// Skin of the list, m.
     skin: f64,
     data: Vec<PairData>,
+    /// The density each particle's EOS terms in `data` were computed for
+    /// (NaN: none yet).
+    eos_rho: Vec<f64>,
     divergence: Vec<DivergenceSums>,
     forces: Vec<ForceSums>,
     /// Kernel factors of the last pass, replayed by a second pass at the same positions.
@@ -198,6 +202,7 @@ impl Simulation {
             neighbours: NeighbourList::default(),
             skin,
             data: vec![PairData::default(); n],
+            eos_rho: vec![f64::NAN; n],
             divergence: vec![DivergenceSums::default(); n],
             forces: vec![ForceSums::default(); n],
             cache: PairCache::default(),
@@ -279,7 +284,12 @@ impl Simulation {
         self.integrator = integrator;
         self.time = if lands { target } else { self.time + dt };
         self.steps += 1;
-        self.walls.prescribe(self.time, &mut self.particles);
+        // The drift put the prescribed particles where they are at the
+        // step's end; a landing step's end is `target`, which may differ
+        // from time + dt by round-off.
+        if self.walls.prescribe(self.time, &mut self.particles) {
+            self.cache.invalidate();
+        }
         self.check()?;
         Ok(lands)
     }
@@ -322,11 +332,12 @@ impl Simulation {
     /// rebuild cost at the rate of a flowing run).
     pub fn invalidate_neighbours(&mut self) {
         self.neighbours.invalidate();
+        self.cache.invalidate();
     }
 
     /// Eq. (16) over all particles at the current state, s.
     fn courant_step(&self) -> f64 {
-        let (p, eos, cfl) = (&self.particles, self.eos.as_ref(), self.cfl);
+        let (p, cfl) = (&self.particles, self.cfl);
         (0..p.len())
             .into_par_iter()
             .with_min_len(1024)
@@ -334,7 +345,7 @@ impl Simulation {
                 courant_step(
                     cfl,
                     p.h[i],
-                    eos.sound_speed(p.rho[i]),
+                    self.sound_speed(i),
                     (p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i]).sqrt(),
                 )
             })
@@ -342,8 +353,10 @@ impl Simulation {
     }
 
     /// Makes the neighbour list valid for the current state: when it is
-    /// stale, sorts the particles by cell and builds it again. Invalidates
-    /// the kernel-factor cache (positions changed since the last pass).
+    /// stale, sorts the particles by cell and builds it again, which
+    /// invalidates the recorded pairs (another order, other candidates).
+    /// A list that is still valid keeps them: only a drift or a change of h
+    /// (which invalidate them themselves) move the pairs.
     pub(crate) fn update_neighbours(&mut self) {
         let now = Instant::now();
         let support = self.support();
@@ -352,44 +365,48 @@ impl Simulation {
             self.neighbours
                 .build(&self.grid, &self.particles, support, self.skin);
             self.counters.neighbour_builds += 1;
+            self.cache.invalidate();
         }
-        self.cache.invalidate();
         lap(&mut self.counters.neighbour_search_s, now);
+    }
+
+    /// The sound speed of particle i at its density, m/s: the packed one
+    /// when the pair data's EOS terms are of that density.
+    fn sound_speed(&self, i: usize) -> f64 {
+        let rho = self.particles.rho[i];
+        if self.eos_rho[i].to_bits() == rho.to_bits() {
+            self.data[i].c
+        } else {
+            self.eos.sound_speed(rho)
+        }
     }
 
     /// Packs the pair data from the current state; the EOS terms (pressure
     /// factors, sound speed) only when `with_pressure` (the momentum pass:
-    /// the continuity pass reads positions, velocities, h, m and volumes).
+    /// the continuity pass reads positions, velocities, h, m and volumes),
+    /// and only for the particles whose density changed since they were
+    /// last computed (the EOS is a function of the density alone, so the
+    /// terms are the same bits; leap-frog's two momentum passes of a step
+    /// share one density).
     fn pack(&mut self, with_pressure: bool) {
         let now = Instant::now();
         let (p, eos, split) = (&self.particles, self.eos.as_ref(), self.split);
         self.data
             .par_iter_mut()
+            .zip(self.eos_rho.par_iter_mut())
             .enumerate()
             .with_min_len(1024)
-            .for_each(|(i, d)| {
+            .for_each(|(i, (d, eos_rho))| {
                 let rho = p.rho[i];
-                let (c, [alpha, beta, gamma, delta]) = if with_pressure {
-                    (eos.sound_speed(rho), split.factors(eos.pressure(rho), rho))
-                } else {
-                    (0.0, [0.0; 4])
-                };
-                *d = PairData {
-                    x: p.x[i],
-                    y: p.y[i],
-                    vx: p.vx[i],
-                    vy: p.vy[i],
-                    h: p.h[i],
-                    m: p.m[i],
-                    vol: p.m[i] / rho,
-                    rho,
-                    c,
-                    alpha,
-                    beta,
-                    gamma,
-                    delta,
-                    fluid: p.kind[i] == kind::FLUID,
-                };
+                (d.x, d.y, d.vx, d.vy) = (p.x[i], p.y[i], p.vx[i], p.vy[i]);
+                (d.h, d.inv_h) = (p.h[i], 1.0 / p.h[i]);
+                (d.m, d.vol, d.rho) = (p.m[i], p.m[i] / rho, rho);
+                d.fluid = p.kind[i] == kind::FLUID;
+                if with_pressure && eos_rho.to_bits() != rho.to_bits() {
+                    d.c = eos.sound_speed(rho);
+                    [d.alpha, d.beta, d.gamma, d.delta] = split.factors(eos.pressure(rho), rho);
+                    *eos_rho = rho;
+                }
             });
         lap(&mut self.counters.eos_s, now);
     }
@@ -430,7 +447,7 @@ impl Simulation {
             .enumerate()
             .with_min_len(1024)
             .for_each(|(i, (drho, dh))| {
-                *drho = p.rho[i] * sums[i].vol_div + sums[i].diffusion;
+                *drho = density_rate(p.rho[i], &sums[i]);
                 *dh = smoothing.rate(p.h[i], -sums[i].mass_div / p.rho[i]);
             });
         lap(&mut self.counters.pair_loop_s, now);
@@ -485,8 +502,7 @@ impl Simulation {
                     return f64::INFINITY;
                 }
                 let wall = walls.acceleration(t, [p.x[i], p.y[i]], [p.vx[i], p.vy[i]]);
-                *ax = sums[i].ax + wall[0];
-                *ay = sums[i].ay + wall[1] - GRAVITY;
+                [*ax, *ay] = acceleration(&sums[i], wall);
                 force_step(p.h[i], (*ax * *ax + *ay * *ay).sqrt())
             })
             .reduce(|| f64::INFINITY, f64::min);
@@ -555,7 +571,11 @@ impl Simulation {
     }
 
     /// Positions advance by dt with the current velocities (the old ones are
-    /// kept for the wall-crossing check).
+    /// kept for the wall-crossing check), from the step's start time to its
+    /// end; particles with a prescribed motion (DBC gate) are then put where
+    /// the walls prescribe them at the end time, so that the passes after
+    /// the drift see the state the next step starts from and their pairs
+    /// can be replayed by it.
     pub(crate) fn drift(&mut self, dt: f64) {
         let start = Instant::now();
         self.cache.invalidate();
@@ -576,6 +596,7 @@ impl Simulation {
                 *x += dt * vx;
                 *y += dt * vy;
             });
+        self.walls.prescribe(self.time + dt, p);
         self.counters.integration_s += start.elapsed().as_secs_f64();
     }
 

@@ -1,6 +1,7 @@
 //! One module per subcommand: its clap arguments and its `execute`.
 
 pub mod bench;
+pub mod bench_case;
 pub mod bench_post;
 pub mod bench_solver;
 pub mod calibrate;

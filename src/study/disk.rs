@@ -27,9 +27,8 @@ pub const DUMP_ROW_BYTES: u64 = 4 + 1 + 8 * 8;
 /// measured: 173,692 B for 1,280 particles, header included, is 135.7 B.
 pub const VTK_ROW_BYTES: u64 = 136;
 
-/// Bytes per particle of the checkpoint: `id` 4, `kind` 1, nine particle
-/// fields, four rates and the neighbour list's x, y, h at 8 each.
-pub const CHECKPOINT_ROW_BYTES: u64 = 4 + 1 + (9 + 4 + 3) * 8;
+/// Bytes per particle of the checkpoint (the solver's format).
+pub const CHECKPOINT_ROW_BYTES: u64 = wetbed_solver::cost::CHECKPOINT_BYTES_PER_PARTICLE;
 
 /// Post-processing bytes per reference time at a 1 mm grid: the largest
 /// measured (d = 38 mm, res 4, t_exp = 0.593 s: grid 1,747,122 B,

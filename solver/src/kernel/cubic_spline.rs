@@ -59,11 +59,10 @@ impl Kernel for CubicSpline {
         C_2D / (h * h * h) * theta_prime_over_q(q) * q
     }
 
-    /// (dW/dr)/r = C_2D / h^4 theta'(q)/q; 1/m^4. One division (1/h) on
-    /// the inner branch, two on the outer: this is the pair loop's hot spot.
+    /// (dW/dr)/r = C_2D / h^4 theta'(q)/q; 1/m^4. No division on the
+    /// inner branch, one on the outer: this is the pair loop's hot spot.
     #[inline(always)]
-    fn gradient_factor(&self, r: f64, h: f64) -> f64 {
-        let inv_h = 1.0 / h;
+    fn gradient_factor_of_inverse(&self, r: f64, inv_h: f64) -> f64 {
         let inv_h2 = inv_h * inv_h;
         C_2D * inv_h2 * inv_h2 * theta_prime_over_q(r * inv_h)
     }

@@ -22,7 +22,13 @@ pub trait Kernel: Send + Sync {
     /// dW/dr (r, h), 1/m^3 in 2D.
     fn derivative(&self, r: f64, h: f64) -> f64;
     /// (dW/dr) / r, 1/m^4: grad_i W_ij = (x_i - x_j) * this. Finite at r = 0.
-    fn gradient_factor(&self, r: f64, h: f64) -> f64;
+    fn gradient_factor(&self, r: f64, h: f64) -> f64 {
+        self.gradient_factor_of_inverse(r, 1.0 / h)
+    }
+    /// [`Kernel::gradient_factor`] from 1/h (`inv_h`, 1/m): the pair loop
+    /// reuses a particle's 1/h when both of a pair share h (always with a
+    /// static h), saving a division per pair.
+    fn gradient_factor_of_inverse(&self, r: f64, inv_h: f64) -> f64;
     /// grad_i W_ij for x_ij = x_i - x_j, 1/m^3.
     fn gradient(&self, dx: f64, dy: f64, h: f64) -> [f64; 2] {
         let f = self.gradient_factor(dx.hypot(dy), h);

@@ -41,8 +41,7 @@ impl Kernel for WendlandC2 {
     /// (dW/dr)/r = -5 alpha_D (1 - q/2)^3 / h^2 = -35/(4 pi h^4) (1 - q/2)^3;
     /// 1/m^4. Finite at r = 0 with no division by r.
     #[inline(always)]
-    fn gradient_factor(&self, r: f64, h: f64) -> f64 {
-        let inv_h = 1.0 / h;
+    fn gradient_factor_of_inverse(&self, r: f64, inv_h: f64) -> f64 {
         let q = r * inv_h;
         if q >= 2.0 {
             return 0.0;

@@ -72,19 +72,23 @@ impl WallModel for DynamicBoundary {
 
     /// The gate particles at time t: their start raised by speed t, moving
     /// up at the gate's speed; fixed wall particles at rest.
-    fn prescribe(&self, t: f64, p: &mut Particles) {
+    fn prescribe(&self, t: f64, p: &mut Particles) -> bool {
         let speed = self.gate.map_or(0.0, |g| g.speed);
+        let mut moved = false;
         for i in 0..p.len() {
             match p.kind[i] {
                 kind::GATE => {
                     let start = self.gate_start[(p.id[i] - self.first_gate_id) as usize];
-                    (p.x[i], p.y[i]) = (start[0], start[1] + speed * t);
+                    let at = (start[0], start[1] + speed * t);
+                    moved |= (p.x[i], p.y[i]) != at;
+                    (p.x[i], p.y[i]) = at;
                     (p.vx[i], p.vy[i]) = (0.0, speed);
                 }
                 kind::WALL => (p.vx[i], p.vy[i]) = (0.0, 0.0),
                 _ => {}
             }
         }
+        moved
     }
 
     fn fixed_walls(&self) -> &[WallLine] {

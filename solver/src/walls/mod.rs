@@ -28,8 +28,11 @@ pub trait WallModel: Send + Sync {
     fn crossing(&self, t: f64, from: [f64; 2], to: [f64; 2]) -> Option<String>;
 
     /// Sets the prescribed state of wall particles at time t (models
-    /// without wall particles do nothing).
-    fn prescribe(&self, _t: f64, _particles: &mut Particles) {}
+    /// without wall particles do nothing) and returns true when that moved
+    /// a particle (the pairs recorded for the old positions are then stale).
+    fn prescribe(&self, _t: f64, _particles: &mut Particles) -> bool {
+        false
+    }
 
     /// The fixed walls (run.json `walls`).
     fn fixed_walls(&self) -> &[WallLine];

@@ -24,6 +24,9 @@ use crate::geometry::{Gate, WallLine};
 #[derive(Debug, Clone)]
 pub struct PenaltyContact {
     walls: Vec<WallLine>,
+    /// The fixed walls as segments with their contact boxes (computed once:
+    /// every fluid particle asks every wall at every step).
+    segments: Vec<Segment>,
     gate: Option<Gate>,
     /// Contact distance d0/2, m.
     contact: f64,
@@ -43,27 +46,29 @@ impl PenaltyContact {
         wall_scale: f64,
     ) -> Self {
         let omega = wall_scale.sqrt() * c / h0;
+        let contact = 0.5 * d0;
         PenaltyContact {
+            segments: walls
+                .iter()
+                .map(|w| Segment::new(w.a, w.b, contact))
+                .collect(),
             walls,
             gate,
-            contact: 0.5 * d0,
+            contact,
             stiffness: omega * omega,
         }
     }
 
-    /// Penalty acceleration from one wall segment a-b, m/s^2 (Hooke's law on the penetration).
+    /// Penalty acceleration from one wall segment, m/s^2 (Hooke's law on the penetration).
     #[inline]
-    fn push_from(&self, a: [f64; 2], b: [f64; 2], p: [f64; 2]) -> [f64; 2] {
+    fn push_from(&self, segment: &Segment, p: [f64; 2]) -> [f64; 2] {
         // Most particles are far from most walls: reject them on the
         // segment's bounding box grown by the contact distance.
-        let c = self.contact;
-        if p[0] < a[0].min(b[0]) - c
-            || p[0] > a[0].max(b[0]) + c
-            || p[1] < a[1].min(b[1]) - c
-            || p[1] > a[1].max(b[1]) + c
-        {
+        let [x0, x1, y0, y1] = segment.contact_box;
+        if p[0] < x0 || p[0] > x1 || p[1] < y0 || p[1] > y1 {
             return [0.0, 0.0];
         }
+        let (a, b) = (segment.a, segment.b);
         let q = closest_point(a, b, p);
         let (dx, dy) = (p[0] - q[0], p[1] - q[1]);
         let d2 = dx * dx + dy * dy;
@@ -76,10 +81,31 @@ impl PenaltyContact {
     }
 
     /// The gate's segment at time t, if it still reaches below its top.
-    fn gate_segment(&self, t: f64) -> Option<([f64; 2], [f64; 2])> {
+    fn gate_segment(&self, t: f64) -> Option<Segment> {
         let g = self.gate.as_ref()?;
         let bottom = g.bottom(t);
-        (bottom < g.y_top).then_some(([g.x, bottom], [g.x, g.y_top]))
+        (bottom < g.y_top).then(|| Segment::new([g.x, bottom], [g.x, g.y_top], self.contact))
+    }
+}
+
+/// A wall segment a-b and its bounding box grown by the contact distance
+/// (`[x0, x1, y0, y1]`, m): outside it a particle feels nothing.
+#[derive(Debug, Clone, Copy)]
+struct Segment {
+    a: [f64; 2],
+    b: [f64; 2],
+    contact_box: [f64; 4],
+}
+
+impl Segment {
+    fn new(a: [f64; 2], b: [f64; 2], contact: f64) -> Segment {
+        let contact_box = [
+            a[0].min(b[0]) - contact,
+            a[0].max(b[0]) + contact,
+            a[1].min(b[1]) - contact,
+            a[1].max(b[1]) + contact,
+        ];
+        Segment { a, b, contact_box }
     }
 }
 
@@ -100,8 +126,8 @@ impl WallModel for PenaltyContact {
     fn acceleration(&self, t: f64, p: [f64; 2], _v: [f64; 2]) -> [f64; 2] {
         let mut acc = [0.0, 0.0];
         let gate = self.gate_segment(t);
-        for (a, b) in self.walls.iter().map(|w| (w.a, w.b)).chain(gate) {
-            let f = self.push_from(a, b, p);
+        for segment in self.segments.iter().chain(gate.as_ref()) {
+            let f = self.push_from(segment, p);
             acc[0] += f[0];
             acc[1] += f[1];
         }

@@ -1,0 +1,162 @@
+//! What a case costs before it runs: the solver's own cost model, so that
+//! `wetbed study --dry-run` can say what a matrix costs before it starts.
+//!
+//! CPU time = steps x (a fixed cost per step + particles x the cost of one
+//! particle in one step of the case's integrator). The steps follow from
+//! Eq. (16) at the case's c0 and the flow's speed scale; the per-step costs
+//! were measured with `wetbed bench case --threads 1` and full runs (see
+//! each constant). The estimate covers the simulation and its output, not
+//! the post-processing (about a second per case).
+
+use serde::Serialize;
+
+use crate::config::{CaseConfig, IntegratorKind};
+use crate::constants::{GRAVITY, H0_OVER_D0, TANK_DEPTH};
+use crate::error::SolverError;
+use crate::geometry::Geometry;
+use crate::simulation::Simulation;
+use crate::timestep::courant_step;
+
+/// Passes of the pair loop per step of `integrator`: symplectic Euler
+/// runs continuity then momentum (2), leap-frog both twice (4). One walk of
+/// the candidates per new set of positions records the pairs; the other
+/// passes of the same positions replay them.
+pub fn passes_per_step(integrator: IntegratorKind) -> u32 {
+    match integrator {
+        IntegratorKind::SymplecticEuler => 2,
+        IntegratorKind::Leapfrog => 4,
+    }
+}
+
+/// CPU seconds per particle and step of symplectic Euler (2 passes, one
+/// walk of the candidates), measured on this project's 2-core machine.
+pub const CPU_S_PER_PARTICLE_STEP_SYMPLECTIC: f64 = 1.0e-7;
+
+/// CPU seconds per particle and step of leap-frog (4 passes, one walk).
+pub const CPU_S_PER_PARTICLE_STEP_LEAPFROG: f64 = 2.0e-7;
+
+/// CPU seconds per step whatever the particle count: the step's fixed
+/// work (thread hand-offs of its parallel loops, the time-step choice, the
+/// probe sample), which dominates the smallest cases.
+pub const CPU_S_PER_STEP: f64 = 1.0e-5;
+
+/// CPU seconds per particle and step of `integrator`.
+pub fn cpu_s_per_particle_step(integrator: IntegratorKind) -> f64 {
+    match integrator {
+        IntegratorKind::SymplecticEuler => CPU_S_PER_PARTICLE_STEP_SYMPLECTIC,
+        IntegratorKind::Leapfrog => CPU_S_PER_PARTICLE_STEP_LEAPFROG,
+    }
+}
+
+/// Bytes per particle of the checkpoint (`simulation/checkpoint.rs`):
+/// `id` 4, `kind` 1, the nine `Particles` fields, the four rates and the
+/// neighbour list's x, y, h at 8 each.
+pub const CHECKPOINT_BYTES_PER_PARTICLE: u64 = 4 + 1 + (9 + 4 + 3) * 8;
+
+/// What one case costs.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct CostEstimate {
+    /// Particles of the initial state: fluid, wall and gate.
+    pub particles: usize,
+    /// Time steps to `t_end` at the estimated step.
+    pub steps: u64,
+    /// CPU time of the simulation, s (divide by the threads for wall time).
+    pub cpu_s: f64,
+}
+
+/// The fastest flow speed of the dam break, m/s: the front speed of
+/// Ritter's dry-bed solution, 2 sqrt(g H) with H = 0.15 m (2.43 m/s), an
+/// upper bound for the wet-bed bore; it is the |v| of Eq. (16) here.
+pub fn flow_speed_scale() -> f64 {
+    2.0 * (GRAVITY * TANK_DEPTH).sqrt()
+}
+
+/// The time step of Eq. (16), s: C_CFL h / (c + |v|) with h = h0 = 1.2 d0,
+/// c = c0 and |v| = [`flow_speed_scale`]. The solver's step also varies
+/// with h, c and |v| of each particle: the modern d = 38 mm res-10 run took
+/// 15,593 steps to 0.55 s against 16,096 estimated (3 % fewer).
+pub fn estimated_time_step(case: &CaseConfig) -> f64 {
+    courant_step(
+        case.cfl,
+        H0_OVER_D0 * case.d0(),
+        case.c0,
+        flow_speed_scale(),
+    )
+}
+
+/// CPU seconds of `steps` steps of `particles` particles with `integrator`.
+pub fn cpu_s(particles: usize, steps: u64, integrator: IntegratorKind) -> f64 {
+    steps as f64 * (CPU_S_PER_STEP + particles as f64 * cpu_s_per_particle_step(integrator))
+}
+
+/// The cost of `case` on the dam break: its particles (the solver's
+/// initial state, wall particles included: they take part in the pair
+/// loop), the steps to `t_end` at [`estimated_time_step`], and the CPU
+/// time by [`cpu_s`]. Fails on a case the solver rejects.
+pub fn estimate(case: &CaseConfig) -> Result<CostEstimate, SolverError> {
+    let sim = Simulation::new(case, &Geometry::of_case(case))?;
+    let particles = sim.particles().len();
+    let steps = (case.t_end / estimated_time_step(case)).ceil() as u64;
+    Ok(CostEstimate {
+        particles,
+        steps,
+        cpu_s: cpu_s(particles, steps, case.integrator),
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn d38(res: u32, c0: f64) -> CaseConfig {
+        CaseConfig {
+            depth: 0.038,
+            res,
+            c0,
+            t_end: 0.55,
+            ..CaseConfig::default()
+        }
+    }
+
+    /// Res 4 at d = 0.038 m: d0 = 9.5 mm, so the tank holds its water,
+    /// 0.38 x 0.15 / 0.0095^2 = 631.6 -> 632 particles, and the channel
+    /// 1.62 x 0.038 / 0.0095^2 = 682.1 -> 682: 1,314. dt = 0.3 x 1.2 x
+    /// 0.0095 / (12.1 + 2.4261) = 2.3544e-4 s, so 0.55 s takes
+    /// ceil(2336.1) = 2,337 steps.
+    #[test]
+    fn the_d38_res4_case_costs_what_the_hand_count_says() {
+        let e = estimate(&d38(4, 12.1)).unwrap();
+        assert_eq!((e.particles, e.steps), (1314, 2337));
+        let by_hand = 2337.0 * (CPU_S_PER_STEP + 1314.0 * CPU_S_PER_PARTICLE_STEP_SYMPLECTIC);
+        assert!((e.cpu_s - by_hand).abs() < 1e-12);
+    }
+
+    /// The physical c0 takes (1484 + 2.43) / (12.1 + 2.43) = 102 times the
+    /// steps; leap-frog costs its own per-particle figure.
+    #[test]
+    fn physical_c0_costs_a_hundred_times_more_steps() {
+        let reduced = estimate(&d38(4, 12.1)).unwrap();
+        let physical = estimate(&d38(4, 1484.0)).unwrap();
+        let ratio = physical.steps as f64 / reduced.steps as f64;
+        assert!((ratio - 102.3).abs() < 0.1, "{ratio}");
+        let leapfrog = estimate(&CaseConfig {
+            integrator: IntegratorKind::Leapfrog,
+            ..d38(4, 12.1)
+        })
+        .unwrap();
+        let by_hand = 2337.0 * (CPU_S_PER_STEP + 1314.0 * CPU_S_PER_PARTICLE_STEP_LEAPFROG);
+        assert!((leapfrog.cpu_s - by_hand).abs() < 1e-12);
+    }
+
+    /// DBC walls add their particles: the fluid is the tank's 632 and the
+    /// 1.5915 m channel behind the 3 d0 plate, 1.5915 x 0.038 / 0.0095^2 =
+    /// 670.1 -> 670, with 855 wall and 93 gate particles: 2,250.
+    #[test]
+    fn dynamic_boundary_particles_count() {
+        let dbc = CaseConfig {
+            walls: crate::WallKind::Dbc,
+            ..d38(4, 12.1)
+        };
+        assert_eq!(estimate(&dbc).unwrap().particles, 1302 + 855 + 93);
+    }
+}
