@@ -1,11 +1,11 @@
 //! What a case costs before it runs: the solver's own cost model, so that
 //! `wetbed study --dry-run` can say what a matrix costs before it starts.
 //!
-//! CPU time = steps x (a fixed cost per step + particles x the cost of one
-//! particle in one step of the case's integrator). The steps follow from
-//! Eq. (16) at the case's c0 and the flow's speed scale; the per-step costs
-//! were measured with `wetbed bench case --threads 1` and full runs (see
-//! each constant). The estimate covers the simulation and its output, not
+//! CPU time = steps x particles x the cost of one particle in one step of
+//! the case's integrator (one walk of the neighbour candidates and the
+//! replays of its pairs by the step's other passes). The steps follow from
+//! Eq. (16) at the case's c0 and the flow's speed scale; the costs were
+//! measured (see [`CPU_S_PER_PARTICLE_REPLAY`]). The estimate covers the simulation and its output, not
 //! the post-processing (about a second per case).
 
 use serde::Serialize;
@@ -28,24 +28,31 @@ pub fn passes_per_step(integrator: IntegratorKind) -> u32 {
     }
 }
 
-/// CPU seconds per particle and step of symplectic Euler (2 passes, one
-/// walk of the candidates), measured on this project's 2-core machine.
-pub const CPU_S_PER_PARTICLE_STEP_SYMPLECTIC: f64 = 1.0e-7;
+/// CPU seconds per particle of the step's first pass, the one that walks
+/// the neighbour list's candidates and evaluates the kernel, with the rest
+/// of the step's work (EOS, walls, kicks, checks, list checks and rebuilds,
+/// output).
+pub const CPU_S_PER_PARTICLE_WALK: f64 = 2.9e-7;
 
-/// CPU seconds per particle and step of leap-frog (4 passes, one walk).
-pub const CPU_S_PER_PARTICLE_STEP_LEAPFROG: f64 = 2.0e-7;
+/// CPU seconds per particle of each further pass, which replays the pairs
+/// of the first.
+///
+/// Both constants fit `wetbed run --threads 1` CPU times (user + system)
+/// on this project's 2-core machine (while loaded by another build), d =
+/// 38 mm: the paper's model at c0 = 1484 m/s, CFL 0.9, to 0.02 s
+/// (symplectic Euler, 2 passes: 0.392, 0.430 and 0.425 us per
+/// particle-step at res 4, 6 and 10, 1,314 to 8,210 particles) and the
+/// modern preset to 0.1 s (leap-frog, 4 passes: 0.635, 0.673 and 0.729 us,
+/// 2,250 to 10,496 particles): walk + replay = 0.42 us, walk + 3 replays =
+/// 0.68 us. A fixed cost per step fitted beside them came out at -52 us,
+/// i.e. none that the data can see.
+pub const CPU_S_PER_PARTICLE_REPLAY: f64 = 1.3e-7;
 
-/// CPU seconds per step whatever the particle count: the step's fixed
-/// work (thread hand-offs of its parallel loops, the time-step choice, the
-/// probe sample), which dominates the smallest cases.
-pub const CPU_S_PER_STEP: f64 = 1.0e-5;
-
-/// CPU seconds per particle and step of `integrator`.
+/// CPU seconds per particle and step of `integrator`: one walk and
+/// [`passes_per_step`] - 1 replays.
 pub fn cpu_s_per_particle_step(integrator: IntegratorKind) -> f64 {
-    match integrator {
-        IntegratorKind::SymplecticEuler => CPU_S_PER_PARTICLE_STEP_SYMPLECTIC,
-        IntegratorKind::Leapfrog => CPU_S_PER_PARTICLE_STEP_LEAPFROG,
-    }
+    let replays = f64::from(passes_per_step(integrator) - 1);
+    CPU_S_PER_PARTICLE_WALK + replays * CPU_S_PER_PARTICLE_REPLAY
 }
 
 /// Bytes per particle of the checkpoint (`simulation/checkpoint.rs`):
@@ -86,7 +93,7 @@ pub fn estimated_time_step(case: &CaseConfig) -> f64 {
 
 /// CPU seconds of `steps` steps of `particles` particles with `integrator`.
 pub fn cpu_s(particles: usize, steps: u64, integrator: IntegratorKind) -> f64 {
-    steps as f64 * (CPU_S_PER_STEP + particles as f64 * cpu_s_per_particle_step(integrator))
+    steps as f64 * particles as f64 * cpu_s_per_particle_step(integrator)
 }
 
 /// The cost of `case` on the dam break: its particles (the solver's
@@ -127,12 +134,17 @@ mod tests {
     fn the_d38_res4_case_costs_what_the_hand_count_says() {
         let e = estimate(&d38(4, 12.1)).unwrap();
         assert_eq!((e.particles, e.steps), (1314, 2337));
-        let by_hand = 2337.0 * (CPU_S_PER_STEP + 1314.0 * CPU_S_PER_PARTICLE_STEP_SYMPLECTIC);
-        assert!((e.cpu_s - by_hand).abs() < 1e-12);
+        // Symplectic Euler: a walk and a replay, 2.9e-7 + 1.3e-7 = 4.2e-7 s.
+        assert!(
+            (e.cpu_s - 1314.0 * 2337.0 * 4.2e-7).abs() < 1e-9,
+            "{}",
+            e.cpu_s
+        );
     }
 
     /// The physical c0 takes (1484 + 2.43) / (12.1 + 2.43) = 102 times the
-    /// steps; leap-frog costs its own per-particle figure.
+    /// steps; leap-frog's step is a walk and three replays, 2.9e-7 + 3 x
+    /// 1.3e-7 = 6.8e-7 s per particle.
     #[test]
     fn physical_c0_costs_a_hundred_times_more_steps() {
         let reduced = estimate(&d38(4, 12.1)).unwrap();
@@ -144,8 +156,7 @@ mod tests {
             ..d38(4, 12.1)
         })
         .unwrap();
-        let by_hand = 2337.0 * (CPU_S_PER_STEP + 1314.0 * CPU_S_PER_PARTICLE_STEP_LEAPFROG);
-        assert!((leapfrog.cpu_s - by_hand).abs() < 1e-12);
+        assert!((leapfrog.cpu_s - 1314.0 * 2337.0 * 6.8e-7).abs() < 1e-9);
     }
 
     /// DBC walls add their particles: the fluid is the tank's 632 and the

@@ -62,12 +62,6 @@ impl ViscosityCoefficients {
 /// `vr` = v_ij . r_ij (m^2/s), `r2` = |r_ij|^2 (m^2), `h` = hbar_ij (m),
 /// `c` = cbar_ij (m/s), `rho` = rhobar_ij (kg/m^3). Zero for separating
 /// pairs (vr >= 0): the viscosity only resists approach.
-///
-/// Written without a branch: phi is computed from min(vr, 0), which is 0
-/// for separating pairs and makes Pi exactly +0.0 (-0.0 from the linear
-/// term plus +0.0 from the quadratic one), the value a branch returning 0
-/// would give. Half the pairs of a flow separate, in no order
-/// a branch predictor could learn; the division always costs less.
 #[inline(always)]
 pub fn monaghan_viscosity(
     k: ViscosityCoefficients,
@@ -77,7 +71,10 @@ pub fn monaghan_viscosity(
     c: f64,
     rho: f64,
 ) -> f64 {
-    let phi = h * vr.min(0.0) / (r2 + ETA2_OVER_H2 * h * h);
+    if vr >= 0.0 {
+        return 0.0;
+    }
+    let phi = h * vr / (r2 + ETA2_OVER_H2 * h * h);
     (-k.linear * c * phi + k.quadratic * phi * phi) / rho
 }
 

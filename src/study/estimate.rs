@@ -36,9 +36,8 @@ pub fn cost_table(cases: &[Case]) -> Result<String, String> {
     let _ = writeln!(
         text,
         "{} cases, estimated CPU time {} in all (the simulations alone, from \
-         steps of Eq. (16) x (particles x the CPU s per particle-step of the integrator \
-         + the CPU s per step), as measured with `wetbed bench case`; the wall time is \
-         about this divided by the cores)",
+         steps of Eq. (16) x particles x the measured CPU s per particle-step of the \
+         integrator; the wall time is about this divided by the cores)",
         cases.len(),
         human_duration(total)
     );

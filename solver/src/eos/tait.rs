@@ -30,15 +30,28 @@ impl Tait {
     }
 }
 
+/// x^e, by multiplications when e is a small whole number (gamma = 7 gives
+/// the exponents 7 and 3: every particle needs both at every step, and
+/// libm's pow costs several times more; the result differs from pow's by
+/// at most a few units in the last place), else by `powf`.
+#[inline]
+fn power(x: f64, e: f64) -> f64 {
+    if e == e.trunc() && e.abs() <= 16.0 {
+        x.powi(e as i32)
+    } else {
+        x.powf(e)
+    }
+}
+
 impl EquationOfState for Tait {
     /// P = B ((1 + mu)^gamma - 1), Pa.
     fn pressure(&self, rho: f64) -> f64 {
         let mu = compression(rho, self.rho0);
-        self.stiffness() * ((1.0 + mu).powf(self.gamma) - 1.0)
+        self.stiffness() * (power(1.0 + mu, self.gamma) - 1.0)
     }
     /// c^2 = dP/drho = c0^2 (rho/rho0)^(gamma - 1).
     fn sound_speed(&self, rho: f64) -> f64 {
-        self.c0 * (rho / self.rho0).powf(0.5 * (self.gamma - 1.0))
+        self.c0 * power(rho / self.rho0, 0.5 * (self.gamma - 1.0))
     }
     fn rho0(&self) -> f64 {
         self.rho0
