@@ -99,7 +99,8 @@ pub struct Simulation {
     eos_rho: Vec<f64>,
     divergence: Vec<DivergenceSums>,
     forces: Vec<ForceSums>,
-    /// Kernel factors of the last pass, replayed by a second pass at the same positions.
+    /// The pairs and kernel factors recorded by the last walk of the list,
+    /// replayed by every later pass at the same positions and h.
     cache: PairCache,
     rates: Rates,
     /// min_i 0.25 sqrt(h_i / |a_i|) of the last momentum pass, s.
