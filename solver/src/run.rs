@@ -4,6 +4,7 @@ use std::path::Path;
 use std::time::Instant;
 
 use crate::config::CaseConfig;
+use crate::counters::Counters;
 use crate::error::SolverError;
 use crate::geometry::Geometry;
 use crate::output::dump::write_parquet;
@@ -57,14 +58,15 @@ pub struct RunSummary {
     pub wall_time_s: f64,
     /// The dumps written, with their exact times.
     pub dumps: Vec<DumpEntry>,
+    /// Stage timers and counts of the simulation (of this process only, on
+    /// resume), with the output's time (`output_s`).
+    pub counters: Counters,
 }
 
 /// Interval between progress updates, s of wall time.
 const PROGRESS_INTERVAL_S: f64 = 0.1;
 
-pub use crate::simulation::checkpoint::{
-    BYTES_PER_PARTICLE as CHECKPOINT_BYTES_PER_PARTICLE, CHECKPOINT_FILE, Checkpoint,
-};
+pub use crate::simulation::checkpoint::{CHECKPOINT_FILE, Checkpoint};
 
 /// Runs the dam-break case of `case` and writes `out_dir/run.json` and
 /// `out_dir/dumps/<index:05>.parquet` (and `.vtp` when `case.vtk`). The run
@@ -145,6 +147,14 @@ fn drive(
     let mut checkpoints = Checkpoints::new(case, sim.time(), out_dir);
     let mut probe = start_probe(case, &sim, out_dir)?;
     let mut last_report = start;
+    // Wall time of the output (probe samples, dumps, run.json, checkpoints), s.
+    let output_s = std::cell::Cell::new(0.0);
+    let timed = |f: &mut dyn FnMut() -> Result<(), SolverError>| {
+        let now = Instant::now();
+        let result = f();
+        output_s.set(output_s.get() + now.elapsed().as_secs_f64());
+        result
+    };
     let report = |sim: &Simulation, progress: &mut dyn ProgressSink| {
         let wall = wall();
         progress.update(&Progress {
@@ -165,18 +175,20 @@ fn drive(
             if due {
                 report(s, progress);
             }
-            if let Some(p) = probe.as_mut() {
-                p.sample_if_due(s);
-            }
-            if checkpoints.due(s) {
-                // The probe record first: a resumed run takes back its
-                // samples up to the checkpoint's time, so the record must
-                // never be older than the checkpoint (a kill between the
-                // two writes would lose samples).
-                write_probe(probe.as_ref(), out_dir)?;
-                checkpoints.write(s, index, wall())?;
-            }
-            Ok(())
+            timed(&mut || {
+                if let Some(p) = probe.as_mut() {
+                    p.sample_if_due(s);
+                }
+                if checkpoints.due(s) {
+                    // The probe record first: a resumed run takes back its
+                    // samples up to the checkpoint's time, so the record must
+                    // never be older than the checkpoint (a kill between the
+                    // two writes would lose samples).
+                    write_probe(probe.as_ref(), out_dir)?;
+                    checkpoints.write(s, index, wall())?;
+                }
+                Ok(())
+            })
         });
         if let Err(err) = stepped {
             write_probe(probe.as_ref(), out_dir)?;
@@ -187,17 +199,19 @@ fn drive(
             write_manifest(&manifest, out_dir)?;
             return Err(err);
         }
-        let entry = DumpEntry::numbered(index, sim.time());
-        let snapshot = Snapshot::of(&sim);
-        write_parquet(&out_dir.join(&entry.file), &snapshot)?;
-        if case.vtk {
-            write_vtp(&out_dir.join(dump_file(index, "vtp")), &snapshot)?;
-        }
-        write_probe(probe.as_ref(), out_dir)?;
-        manifest.dumps.push(entry);
-        manifest.steps = sim.steps();
-        manifest.wall_time_s = wall();
-        write_manifest(&manifest, out_dir)?;
+        timed(&mut || {
+            let entry = DumpEntry::numbered(index, sim.time());
+            let snapshot = Snapshot::of(&sim);
+            write_parquet(&out_dir.join(&entry.file), &snapshot)?;
+            if case.vtk {
+                write_vtp(&out_dir.join(dump_file(index, "vtp")), &snapshot)?;
+            }
+            write_probe(probe.as_ref(), out_dir)?;
+            manifest.dumps.push(entry);
+            manifest.steps = sim.steps();
+            manifest.wall_time_s = wall();
+            write_manifest(&manifest, out_dir)
+        })?;
         report(&sim, progress);
     }
     manifest.status = RunStatus::Finished;
@@ -209,6 +223,10 @@ fn drive(
         steps: manifest.steps,
         wall_time_s: manifest.wall_time_s,
         dumps: manifest.dumps,
+        counters: Counters {
+            output_s: output_s.get(),
+            ..*sim.counters()
+        },
     })
 }
 

@@ -6,7 +6,7 @@
 
 use wetbed_solver::CaseConfig;
 
-use crate::estimate::estimate;
+use wetbed_solver::cost::estimate;
 
 /// Cases estimated to take longer than this get checkpoints by default, s.
 pub const DEFAULT_CHECKPOINT_AFTER_S: f64 = 120.0;
