@@ -50,9 +50,9 @@ mod neighbours;
 pub mod noise;
 mod output;
 mod overlap;
-mod pipeline;
 pub mod pressure;
 pub mod read;
+mod run_post;
 mod snapshot;
 mod stages;
 mod streamlines;
@@ -74,7 +74,7 @@ pub use grid::{
 };
 pub use metrics::{METRIC_VERSION, Metrics, ShiftPoint, TimeMetrics};
 pub use overlap::{DEFAULT_PROFILE_OFFSET, OverlapError, overlap_error, point_in_polygon};
-pub use pipeline::{
+pub use run_post::{
     DEFAULT_SHIFT, DEFAULT_TIME_TOLERANCE, PostOptions, Shift, State, grid_window, post_run,
     state_at,
 };

@@ -4,10 +4,10 @@
 //! surfaces at chosen times in memory, for snapshots and animations.
 
 use crate::output;
-use crate::pipeline::{
+use crate::read::RunSource;
+use crate::run_post::{
     check_time_tolerance, default_window, resolve_reference, state_at, surface_params,
 };
-use crate::read::RunSource;
 use crate::stages::{SnapshotPost, SurfaceParams, process_snapshot};
 use crate::{GridSpec, PostError, PostOptions, Shift, eta, free_surface_profile};
 use rayon::prelude::*;

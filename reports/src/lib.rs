@@ -21,13 +21,13 @@
 #![warn(missing_docs)]
 
 mod atomic;
+pub mod case_files;
 pub mod convergence;
 mod error;
 pub mod figures;
 pub mod floor;
 mod fonts;
 mod html;
-pub mod inputs;
 pub mod noise;
 pub mod plot;
 pub mod questions;

@@ -13,7 +13,7 @@ use wetbed_io::run_json::RunManifest;
 
 use wetbed_postproc::Metrics;
 
-use crate::inputs::{read_metrics, read_run};
+use crate::case_files::{read_metrics, read_run};
 use crate::table::{StudyRow, read_study_table};
 
 /// The parameters that make up the paper's "EOS x viscosity pair" (Table 2).

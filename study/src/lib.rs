@@ -13,12 +13,12 @@ pub mod disk;
 pub mod engine;
 pub mod error;
 pub mod estimate;
+pub mod gather;
 pub mod import;
 pub mod matrix;
 pub mod runner;
 pub mod select;
 pub mod store;
-pub mod table;
 
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -149,7 +149,7 @@ pub struct StudyDone {
     /// Rows in the table (every finished case of the directory, all shards).
     pub table_rows: usize,
     /// The folders of `cases/` not in the table, and why.
-    pub left_out: Vec<table::LeftOut>,
+    pub left_out: Vec<gather::LeftOut>,
     /// The Parquet study table.
     pub table: PathBuf,
     /// Per case: what was done.
@@ -294,8 +294,8 @@ fn run_cases_of(
 
 /// Writes `study.parquet` and `study.csv` from every recorded case of the
 /// study directory; returns the rows and the folders left out.
-fn write_table(study: &StudyDir) -> crate::Result<table::Gathered> {
-    let gathered = table::rows(study)?;
+fn write_table(study: &StudyDir) -> crate::Result<gather::Gathered> {
+    let gathered = gather::rows(study)?;
     wetbed_reports::write_study_table(study.root(), &gathered.rows)?;
     Ok(gathered)
 }

@@ -8,9 +8,9 @@
 
 mod bi4;
 mod columns;
+mod delimited;
 mod named;
 mod parquet;
-mod table;
 mod vtk;
 
 pub use bi4::{
@@ -18,9 +18,9 @@ pub use bi4::{
     tait_pressure,
 };
 pub use columns::{ColumnMap, Preset};
+pub use delimited::{read_csv_dump, read_dualsphysics_csv};
 pub use named::{FORMATS, parse_number_list, parse_tank};
 pub use parquet::read_wetbed_dump;
-pub use table::{read_csv_dump, read_dualsphysics_csv};
 pub use vtk::read_vtk_dump;
 pub use wetbed_io::run_json::Gate;
 
@@ -119,7 +119,7 @@ impl DumpFormat {
     /// carry it.
     fn time_reader(&self) -> Option<TimeReader> {
         match self {
-            DumpFormat::DualSphysicsCsv => Some(table::dualsphysics_time),
+            DumpFormat::DualSphysicsCsv => Some(delimited::dualsphysics_time),
             DumpFormat::DualSphysicsBi4 => Some(bi4_time),
             DumpFormat::Wetbed | DumpFormat::Csv(_) | DumpFormat::Vtk(_) => None,
         }

@@ -3,7 +3,7 @@
 
 use super::{BuiltFigure, FigureKind, PAPER_BLUE};
 use crate::ReportError;
-use crate::inputs::read_probe;
+use crate::case_files::read_probe;
 use crate::noise::NoiseGroup;
 use crate::plot::{Bar, BarGroup, BarPanel, Figure, Layer, Panel, XyPanel};
 use crate::study::{Case, Study};

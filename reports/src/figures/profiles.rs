@@ -5,7 +5,7 @@ use super::{
     BuiltFigure, EXPERIMENT_GREY, FigureKind, fig9_axes, file_stem, group_label, time_caption,
 };
 use crate::ReportError;
-use crate::inputs::read_surface;
+use crate::case_files::read_surface;
 use crate::plot::{Figure, Layer, Panel, SeriesLabelPosition, XyPanel, color_for};
 use crate::study::{Case, PAIR_PARAMS, Study};
 

@@ -3,7 +3,7 @@
 
 use super::{BuiltFigure, FigureKind, PAPER_BLUE, PAPER_RED, file_stem, time_caption};
 use crate::ReportError;
-use crate::inputs::{read_dummies, read_grid, read_streamlines};
+use crate::case_files::{read_dummies, read_grid, read_streamlines};
 use crate::plot::{
     FieldPanel, Figure, Layer, Panel, SCALE_BAR_WIDTH, SeriesLabelPosition, XyPanel,
 };

@@ -12,13 +12,20 @@ pub fn reduced_c0() -> f64 {
 }
 
 /// The names of the built-in matrices, in `--list` order.
-pub const BUILT_IN: [&str; 4] = ["paper", "paper-d38", "quick", "open-questions"];
+pub const BUILT_IN: [&str; 5] = [
+    "paper",
+    "paper-d38",
+    "paper-reproduction",
+    "quick",
+    "open-questions",
+];
 
 /// A built-in matrix by name.
 pub fn built_in(name: &str) -> Option<Matrix> {
     match name {
         "paper" => Some(paper(0.018, 0.488, None)),
         "paper-d38" => Some(paper(0.038, 0.55, Some("spheric-d38"))),
+        "paper-reproduction" => Some(paper_reproduction()),
         "quick" => Some(quick()),
         "open-questions" => Some(open_questions()),
         _ => None,
@@ -59,6 +66,46 @@ fn paper(depth: f64, t_end: f64, reference: Option<&str>) -> Matrix {
         reference: reference.map(str::to_string),
         shift: Some(0.043),
         parts: Vec::new(),
+    }
+}
+
+/// The reproduction of the paper's claims at d = 38 mm against the shipped
+/// experiment, physical c0, CFL 0.9: both readings of (q1, q2) x Table 2
+/// (3 EOS x 2 pairs) x res 4, 5, 6 x static/dynamic h, wall scale 1 (the
+/// segments are collinear, so the scale changes only the penalty
+/// stiffness): 72 cases; plus res 10 for Morris, both pairs, both readings,
+/// static h: 4 cases. Ids: `ls-dyna_morris_q1-1_res10_hstatic`.
+fn paper_reproduction() -> Matrix {
+    let mut fixed = paper_fixed(0.038, 0.55);
+    fixed.insert("wall_scale".into(), Value::from(1.0));
+    let convention = Axis::scalar("q_convention", "", vec!["eq13".into(), "ls-dyna".into()]);
+    let axes = vec![
+        convention,
+        eos_axis(),
+        viscosity_axis(),
+        Axis::scalar("res", "res", json_list(&[4, 5, 6, 10])),
+        smoothing_axis(),
+    ];
+    let coarse = Part(vec![
+        vec![0, 1],
+        vec![0, 1, 2],
+        vec![0, 1],
+        vec![0, 1, 2],
+        vec![0, 1],
+    ]);
+    let fine_morris = Part(vec![vec![0, 1], vec![2], vec![0, 1], vec![3], vec![0]]);
+    Matrix {
+        name: "paper-reproduction".to_string(),
+        description: "the paper's claims at depth 0.038 m: q_convention (eq13, ls-dyna) x EOS x \
+             q (0.1-0, 1-1) x res (4, 5, 6) x h (static, dynamic), plus res 10 for Morris, \
+             static h (76 cases); c0 1484 m/s, CFL 0.9, wall scale 1, end 0.55 s, reference \
+             spheric-d38"
+            .to_string(),
+        fixed,
+        axes,
+        reference: Some("spheric-d38".to_string()),
+        shift: Some(0.043),
+        parts: vec![coarse, fine_morris],
     }
 }
 
@@ -252,6 +299,43 @@ fn smoothing_axis() -> Axis {
 mod tests {
     use super::*;
     use crate::matrix::tests::any_case;
+
+    #[test]
+    fn the_reproduction_matrix_has_76_cases_of_both_readings() {
+        let cases = built_in("paper-reproduction")
+            .unwrap()
+            .cases(any_case)
+            .unwrap();
+        assert_eq!(cases.len(), 2 * 3 * 2 * 3 * 2 + 4);
+        let mut ids: Vec<&str> = cases.iter().map(|c| c.id.as_str()).collect();
+        ids.sort_unstable();
+        ids.dedup();
+        assert_eq!(ids.len(), 76);
+        let fine: Vec<&str> = ids
+            .iter()
+            .copied()
+            .filter(|id| id.contains("res10"))
+            .collect();
+        assert_eq!(
+            fine,
+            [
+                "eq13_morris_q0.1-0_res10_hstatic",
+                "eq13_morris_q1-1_res10_hstatic",
+                "ls-dyna_morris_q0.1-0_res10_hstatic",
+                "ls-dyna_morris_q1-1_res10_hstatic"
+            ]
+        );
+        let case = cases
+            .iter()
+            .find(|c| c.id == "ls-dyna_gruneisen_q1-1_res5_hdyn")
+            .unwrap();
+        assert_eq!(case.params["q_convention"], "ls-dyna");
+        assert_eq!(
+            (case.params["c0"].as_f64(), case.params["cfl"].as_f64()),
+            (Some(1484.0), Some(0.9))
+        );
+        assert_eq!(case.params["wall_scale"], 1.0);
+    }
 
     #[test]
     fn paper_matrix_has_144_unique_ids_of_the_documented_form() {

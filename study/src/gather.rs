@@ -20,7 +20,7 @@ use wetbed_io::layout;
 use wetbed_io::run_json::RunManifest;
 use wetbed_postproc::Metrics;
 use wetbed_reports::StudyRow;
-use wetbed_reports::inputs::read_json;
+use wetbed_reports::case_files::read_json;
 use wetbed_reports::table::{STATUS_FAILED, STATUS_OK};
 
 use super::store::{CaseRecord, CaseStatus, StudyDir, record_state};

@@ -1,0 +1,160 @@
+//! What the integrators do between two rate evaluations: the kicks of
+//! density, smoothing length and velocity, the drift of the positions, and
+//! the checks after a step (domain, density bound, finite state).
+
+use std::time::Instant;
+
+use rayon::prelude::*;
+
+use super::Simulation;
+use crate::constants::RHO0;
+use crate::error::SolverError;
+use crate::particles::kind;
+
+impl Simulation {
+    /// Density advances by dt with the continuity rates.
+    pub(crate) fn kick_density(&mut self, dt: f64) {
+        let start = Instant::now();
+        let (p, r) = (&mut self.particles, &self.rates);
+        (&mut p.rho[..], &r.drho[..], &p.kind[..])
+            .into_par_iter()
+            .with_min_len(4096)
+            .for_each(|(rho, drho, &which)| {
+                *rho += dt * drho;
+                if which != kind::FLUID {
+                    // A wall particle below rho0 would pull the fluid in
+                    // (negative pressure): DualSPHysics clamps it so too.
+                    *rho = rho.max(RHO0);
+                }
+            });
+        self.counters.integration_s += start.elapsed().as_secs_f64();
+    }
+
+    /// The smoothing length advances by dt with the rate of Eq. (17) from
+    /// the last continuity pass, then is clamped (nothing when static).
+    /// Integrators call it after the momentum pass of the same positions, so
+    /// that both passes see one h and the second replays the first's pairs.
+    pub(crate) fn kick_smoothing(&mut self, dt: f64) {
+        if self.smoothing.mode == crate::config::SmoothingMode::Static {
+            return;
+        }
+        let start = Instant::now();
+        let (p, r, smoothing) = (&mut self.particles, &self.rates, self.smoothing);
+        (&mut p.h[..], &r.dh[..], &p.kind[..])
+            .into_par_iter()
+            .with_min_len(4096)
+            .filter(|(_, _, which)| **which == kind::FLUID)
+            .for_each(|(h, dh, _)| *h = smoothing.clamp(*h + dt * dh));
+        self.cache.invalidate();
+        self.counters.integration_s += start.elapsed().as_secs_f64();
+    }
+
+    /// Velocity advances by dt with the momentum rates.
+    pub(crate) fn kick_velocity(&mut self, dt: f64) {
+        let start = Instant::now();
+        let (p, r) = (&mut self.particles, &self.rates);
+        (
+            &mut p.vx[..],
+            &mut p.vy[..],
+            &r.ax[..],
+            &r.ay[..],
+            &p.kind[..],
+        )
+            .into_par_iter()
+            .with_min_len(4096)
+            .filter(|(.., which)| **which == kind::FLUID)
+            .for_each(|(vx, vy, ax, ay, _)| {
+                *vx += dt * ax;
+                *vy += dt * ay;
+            });
+        self.counters.integration_s += start.elapsed().as_secs_f64();
+    }
+
+    /// Positions advance by dt with the current velocities (the old ones are
+    /// kept for the wall-crossing check), from the step's start time to its
+    /// end; particles with a prescribed motion (DBC gate) are then put where
+    /// the walls prescribe them at the end time, so that the passes after
+    /// the drift see the state the next step starts from and their pairs
+    /// can be replayed by it.
+    pub(crate) fn drift(&mut self, dt: f64) {
+        let start = Instant::now();
+        self.cache.invalidate();
+        let p = &mut self.particles;
+        (
+            &mut p.x[..],
+            &mut p.y[..],
+            &mut p.x_prev[..],
+            &mut p.y_prev[..],
+            &p.vx[..],
+            &p.vy[..],
+        )
+            .into_par_iter()
+            .with_min_len(4096)
+            .for_each(|(x, y, xp, yp, vx, vy)| {
+                *xp = *x;
+                *yp = *y;
+                *x += dt * vx;
+                *y += dt * vy;
+            });
+        self.walls.prescribe(self.time + dt, p);
+        self.counters.integration_s += start.elapsed().as_secs_f64();
+    }
+
+    /// The blow-up checks: finite state, inside the domain, density within
+    /// the bound, no particle through the gate. The first failing particle
+    /// in memory order is reported.
+    pub(super) fn check(&mut self) -> Result<(), SolverError> {
+        let start = Instant::now();
+        let p = &self.particles;
+        let [x0, x1, y0, y1] = self.domain;
+        // find_map_first: the lowest failing index whatever the thread split.
+        let failure = (0..p.len())
+            .into_par_iter()
+            .with_min_len(4096)
+            .find_map_first(|i| {
+                let state = [p.x[i], p.y[i], p.vx[i], p.vy[i], p.rho[i], p.h[i]];
+                if state.iter().any(|v| !v.is_finite()) {
+                    return Some((
+                        i,
+                        format!("non-finite state (x, y, vx, vy, rho, h) = {state:?}"),
+                    ));
+                }
+                let fluid = p.kind[i] == kind::FLUID;
+                if fluid && (p.x[i] < x0 || p.x[i] > x1 || p.y[i] < y0 || p.y[i] > y1) {
+                    return Some((
+                        i,
+                        format!(
+                            "left the domain [{x0}, {x1}] x [{y0}, {y1}] m at ({:.5}, {:.5})",
+                            p.x[i], p.y[i]
+                        ),
+                    ));
+                }
+                let mu = p.rho[i] / RHO0 - 1.0;
+                if mu.abs() > self.density_bound {
+                    return Some((
+                        i,
+                        format!(
+                            "density {:.2} kg/m^3 is off rho0 by more than the bound {} ({:+.3})",
+                            p.rho[i], self.density_bound, mu
+                        ),
+                    ));
+                }
+                if !fluid {
+                    return None;
+                }
+                self.walls
+                    .crossing(self.time, [p.x_prev[i], p.y_prev[i]], [p.x[i], p.y[i]])
+                    .map(|why| (i, why))
+            });
+        self.counters.checks_s += start.elapsed().as_secs_f64();
+        match failure {
+            None => Ok(()),
+            Some((i, cause)) => Err(SolverError::BlowUp {
+                step: self.steps,
+                time: self.time,
+                particle: p.id[i],
+                cause,
+            }),
+        }
+    }
+}
