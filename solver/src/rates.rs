@@ -48,15 +48,16 @@ pub struct PairData {
     pub rho: f64,
     /// Sound speed, m/s.
     pub c: f64,
-    /// Pressure term factors: the pressure part of Eq. (15) for the pair is
-    /// `alpha_i beta_j + gamma_i delta_j` (see [`PressureSplit`]).
-    pub alpha: f64,
-    /// See `alpha`.
-    pub beta: f64,
-    /// See `alpha`.
-    pub gamma: f64,
-    /// See `alpha`.
-    pub delta: f64,
+    /// Pressure term factors: the pressure part of Eq. (15) for the pair
+    /// (i, j) is `own_1(i) mate_1(j) + own_2(i) mate_2(j)` (see
+    /// [`PressureSplit`]).
+    pub pressure_own_1: f64,
+    /// See `pressure_own_1`.
+    pub pressure_mate_1: f64,
+    /// See `pressure_own_1`.
+    pub pressure_own_2: f64,
+    /// See `pressure_own_1`.
+    pub pressure_mate_2: f64,
     /// True for a fluid particle, false for a wall or gate particle
     /// (dynamic boundary particles).
     pub fluid: bool,
@@ -73,7 +74,7 @@ pub enum PressureSplit {
 }
 
 impl PressureSplit {
-    /// (alpha, beta, gamma, delta) of a particle with pressure p and density rho.
+    /// (own_1, mate_1, own_2, mate_2) of a particle with pressure p and density rho.
     #[inline]
     pub fn factors(self, p: f64, rho: f64) -> [f64; 4] {
         let inv = 1.0 / rho;
@@ -209,7 +210,7 @@ pub fn momentum_term(
         0.5 * (me.c + o.c),
         0.5 * (me.rho + o.rho),
     );
-    let pressure = me.alpha * o.beta + me.gamma * o.delta;
+    let pressure = me.pressure_own_1 * o.pressure_mate_1 + me.pressure_own_2 * o.pressure_mate_2;
     o.m * (pressure + pi) * f
 }
 
@@ -419,7 +420,12 @@ mod tests {
     /// 0.1 kg/m (V = 1e-4 m^2), P = 1000 Pa, c = 10 m/s, Paper split.
     fn pair_by_hand() -> (PairData, PairData, Pair) {
         let particle = |x: f64, vx: f64| {
-            let [alpha, beta, gamma, delta] = PressureSplit::Paper.factors(1000.0, 1000.0);
+            let [
+                pressure_own_1,
+                pressure_mate_1,
+                pressure_own_2,
+                pressure_mate_2,
+            ] = PressureSplit::Paper.factors(1000.0, 1000.0);
             PairData {
                 x,
                 vx,
@@ -429,10 +435,10 @@ mod tests {
                 vol: 1e-4,
                 rho: 1000.0,
                 c: 10.0,
-                alpha,
-                beta,
-                gamma,
-                delta,
+                pressure_own_1,
+                pressure_mate_1,
+                pressure_own_2,
+                pressure_mate_2,
                 fluid: true,
                 ..PairData::default()
             }
@@ -550,10 +556,10 @@ mod tests {
                 vol: p.m[i] / p.rho[i],
                 rho: p.rho[i],
                 c: 10.0,
-                alpha: 1.0,
-                beta: 1e-3,
-                gamma: 1e-3,
-                delta: 1.0,
+                pressure_own_1: 1.0,
+                pressure_mate_1: 1e-3,
+                pressure_own_2: 1e-3,
+                pressure_mate_2: 1.0,
                 fluid: p.kind[i] == kind::FLUID,
             })
             .collect();

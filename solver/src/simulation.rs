@@ -406,7 +406,12 @@ impl Simulation {
                 d.fluid = p.kind[i] == kind::FLUID;
                 if with_pressure && eos_rho.to_bits() != rho.to_bits() {
                     d.c = eos.sound_speed(rho);
-                    [d.alpha, d.beta, d.gamma, d.delta] = split.factors(eos.pressure(rho), rho);
+                    [
+                        d.pressure_own_1,
+                        d.pressure_mate_1,
+                        d.pressure_own_2,
+                        d.pressure_mate_2,
+                    ] = split.factors(eos.pressure(rho), rho);
                     *eos_rho = rho;
                 }
             });
