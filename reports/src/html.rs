@@ -107,7 +107,7 @@ impl<'a> Page<'a> {
             self.out,
             "<p>{} cases: {ok} finished, {failed} failed. Reference: {}. Channel depth: {} m. Time shift: {:.3} s. Error grid spacing: {} m.</p>\n\
              <p>Machine-readable: <a href=\"../study.csv\">study.csv</a>, <a href=\"../study.parquet\">study.parquet</a>, <a href=\"figures.json\">figures.json</a> (every figure and the numbers of Figure 9).</p>\n\
-             <nav><a href=\"#fig9\">Figure 9</a><a href=\"#surfaces\">Figures 5-8</a><a href=\"#field\">Figure 3</a><a href=\"#time\">Error and front</a><a href=\"#convergence\">Convergence</a><a href=\"#pressure\">Pressure</a><a href=\"#questions\">Open questions</a><a href=\"#cases\">Cases</a></nav>\n",
+             <nav><a href=\"#fig9\">Figure 9</a><a href=\"#surfaces\">Figures 5-8</a><a href=\"#field\">Figure 3</a><a href=\"#time\">Error and front</a><a href=\"#convergence\">Convergence</a><a href=\"#pressure\">Pressure</a><a href=\"#scorecard\">Scorecard</a><a href=\"#questions\">Open questions</a><a href=\"#cases\">Cases</a></nav>\n",
             s.cases.len(),
             escape(&reference),
             number(s.depth, 3),
@@ -169,16 +169,26 @@ impl<'a> Page<'a> {
 
     /// A table: a header row and text cells (the first column left-aligned).
     pub fn table(&mut self, header: &[&str], rows: &[Vec<String>]) {
+        self.aligned_table(header, rows, 1);
+    }
+
+    /// A table of text, every column left-aligned.
+    pub fn text_table(&mut self, header: &[&str], rows: &[Vec<String>]) {
+        self.aligned_table(header, rows, header.len());
+    }
+
+    /// A table whose first `left` columns are left-aligned.
+    fn aligned_table(&mut self, header: &[&str], rows: &[Vec<String>], left: usize) {
         self.out.push_str("<table>\n<tr>");
         for (i, h) in header.iter().enumerate() {
-            let class = if i == 0 { " class=\"text\"" } else { "" };
+            let class = if i < left { " class=\"text\"" } else { "" };
             let _ = write!(self.out, "<th{class}>{}</th>", escape(h));
         }
         self.out.push_str("</tr>\n");
         for row in rows {
             self.out.push_str("<tr>");
             for (i, cell) in row.iter().enumerate() {
-                let class = if i == 0 { " class=\"text\"" } else { "" };
+                let class = if i < left { " class=\"text\"" } else { "" };
                 let _ = write!(self.out, "<td{class}>{}</td>", escape(cell));
             }
             self.out.push_str("</tr>\n");

@@ -21,6 +21,7 @@
 #![warn(missing_docs)]
 
 mod atomic;
+pub mod boundary_pressure;
 pub mod convergence;
 mod error;
 pub mod figures;
@@ -32,6 +33,7 @@ pub mod noise;
 pub mod plot;
 pub mod questions;
 mod report;
+pub mod scorecard;
 pub mod study;
 pub mod surfaces;
 pub mod table;

@@ -9,17 +9,19 @@ use serde::Serialize;
 
 use crate::ReportError;
 use crate::atomic::write_bytes_atomically;
+use crate::boundary_pressure::{CaseBoundaryPressure, PressureExtremes, boundary_pressures};
 use crate::convergence::{ConvergenceNumbers, convergence_numbers};
 use crate::figures::{
     BuiltFigure, Fig9Numbers, FigureKind, case_figure, convergence_figures, error_time_figure,
     field_figure, fig9_axes, fig9_figure, fig9_numbers, front_time_figure, noise_figure,
-    probe_figure, surface_figures,
+    probe_figure, reading_front_figures, surface_figures,
 };
 use crate::floor::{InstrumentShare, instrument_shares};
 use crate::html::{Drawn, Page, number, percent};
 use crate::noise::{NoiseGroup, noise_groups};
 use crate::plot::{FigureFiles, render};
 use crate::questions::{Answers, answer};
+use crate::scorecard::{ScorecardRow, paper_scorecard, thresholds_text};
 use crate::study::Study;
 
 /// Choices the user can make about the report.
@@ -74,6 +76,8 @@ struct FiguresJson<'a> {
     instrument_floor: &'a [InstrumentShare],
     convergence: &'a ConvergenceNumbers,
     pressure_noise: &'a [NoiseGroup],
+    boundary_pressure: &'a [CaseBoundaryPressure],
+    paper_scorecard: &'a [ScorecardRow],
     open_questions: &'a Answers,
     warnings: &'a [String],
 }
@@ -137,7 +141,8 @@ pub fn write_report_with(
         .and_then(|case| kept(field_figure(&study, case, field_time), &mut warnings).flatten())
         .into_iter()
         .collect();
-    let over_time = vec![error_time_figure(&study), front_time_figure(&study)];
+    let mut over_time = vec![error_time_figure(&study), front_time_figure(&study)];
+    over_time.extend(reading_front_figures(&study));
     let convergence = convergence_numbers(&study);
     let convergence_built = convergence_figures(&study, &convergence);
     let noise = noise_groups(&study);
@@ -147,6 +152,8 @@ pub fn write_report_with(
         .chain(noise_figure(&noise))
         .collect();
     let answers = answer(&study);
+    let boundary = boundary_pressures(&study);
+    let scorecard = paper_scorecard(&study);
     let per_case: Vec<BuiltFigure> = study
         .cases
         .iter()
@@ -207,7 +214,11 @@ pub fn write_report_with(
     if field_drawn.is_empty() {
         page.paragraph("No grid file for the chosen case and time.");
     }
-    page.section("time", "Error and front position against time", "");
+    page.section(
+        "time",
+        "Error and front position against time",
+        "When the study varies q_convention, one front figure per reading of (q1, q2) follows the one of every case.",
+    );
     time_drawn.iter().for_each(|d| page.figure(d));
     page.section(
         "convergence",
@@ -218,11 +229,19 @@ pub fn write_report_with(
     convergence_section_table(&mut page, &convergence);
     page.section(
         "pressure",
-        "Pressure noise at the probe",
+        "Pressure: the probe's noise and the particles near walls and the surface",
         "The paper reports pressure oscillations of about 1e6 Pa with the physical speed of sound and names density filters as the cure.",
     );
     pressure_drawn.iter().for_each(|d| page.figure(d));
     noise_section_table(&mut page, &noise);
+    boundary_pressure_table(&mut page, &boundary);
+    page.section(
+        "scorecard",
+        "Paper scorecard",
+        "Each claim of the paper against this study's numbers, under each reading of (q1, q2) the study runs.",
+    );
+    page.paragraph(&thresholds_text());
+    scorecard_table(&mut page, &scorecard);
     page.section(
         "questions",
         "Open questions",
@@ -283,6 +302,8 @@ pub fn write_report_with(
         instrument_floor: &shares,
         convergence: &convergence,
         pressure_noise: &noise,
+        boundary_pressure: &boundary,
+        paper_scorecard: &scorecard,
         open_questions: &answers,
         warnings: &study.warnings,
     };
@@ -359,6 +380,60 @@ fn noise_section_table(page: &mut Page, groups: &[NoiseGroup]) {
         &["group", "cases", "mean noise (Pa)", "min (Pa)", "max (Pa)"],
         &rows,
     );
+}
+
+/// The particle pressures near walls and on the surface, one row per
+/// case: the largest |p| and rms about hydrostatic over its times.
+fn boundary_pressure_table(page: &mut Page, cases: &[CaseBoundaryPressure]) {
+    page.subheading("Particle pressures near walls and on the free surface");
+    if cases.is_empty() {
+        page.paragraph("No finished case has particle pressures in its metrics (metrics.json written before post-processing recorded them): nothing to set beside the paper's 1e6 Pa.");
+        return;
+    }
+    page.paragraph("The fluid particles within 2 d0 of a wall or the gate, and ARC's free-surface particles, at each reference time: the largest |p| and the largest rms of p minus the hydrostatic pressure of the particle's depth over the case's times (per time in figures.json, boundary_pressure).");
+    let cells = |e: Option<PressureExtremes>| match e {
+        Some(e) => [
+            number(Some(e.largest_abs_pa), 0),
+            number(Some(e.largest_rms_pa), 0),
+        ],
+        None => ["no particles".to_owned(), "–".to_owned()],
+    };
+    let rows: Vec<Vec<String>> = cases
+        .iter()
+        .map(|c| {
+            let mut row = vec![c.id.clone(), c.times.len().to_string()];
+            row.extend(cells(c.wall));
+            row.extend(cells(c.surface));
+            row
+        })
+        .collect();
+    page.table(
+        &[
+            "case",
+            "times",
+            "walls: largest |p| (Pa)",
+            "walls: rms about hydrostatic (Pa)",
+            "surface: largest |p| (Pa)",
+            "surface: rms about hydrostatic (Pa)",
+        ],
+        &rows,
+    );
+}
+
+/// The scorecard as a table.
+fn scorecard_table(page: &mut Page, rows: &[ScorecardRow]) {
+    let cells: Vec<Vec<String>> = rows
+        .iter()
+        .map(|r| {
+            vec![
+                r.claim.clone(),
+                r.paper.clone(),
+                r.ours.clone(),
+                r.verdict.text().to_owned(),
+            ]
+        })
+        .collect();
+    page.text_table(&["claim", "paper", "ours", "verdict"], &cells);
 }
 
 /// The value of a figure builder; its error becomes a warning.

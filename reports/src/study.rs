@@ -5,7 +5,7 @@ use std::cmp::Ordering;
 use std::path::{Path, PathBuf};
 
 use serde_json::Value;
-use wetbed_reference::ReferenceSet;
+use wetbed_reference::{DEFAULT_FRONT_THRESHOLD, ReferenceSet, front_position};
 
 use crate::ReportError;
 use wetbed_io::layout;
@@ -20,6 +20,12 @@ use crate::table::{StudyRow, read_study_table};
 pub const PAIR_PARAMS: [&str; 3] = ["eos", "q1", "q2"];
 /// The parameter the paper's Figures 5-8 are split by (Table 3).
 pub const RESOLUTION_PARAM: &str = "res";
+
+/// The parameter that says how (q1, q2) are read (Eq. (13) as printed, or
+/// LS-DYNA's bulk-viscosity order); the report judges the paper under each.
+pub const Q_CONVENTION_PARAM: &str = "q_convention";
+/// The reading of a case that does not name one: the solver's default.
+pub const DEFAULT_Q_CONVENTION: &str = "eq13";
 
 /// One case: its table row and what its directory holds.
 #[derive(Debug, Clone)]
@@ -66,6 +72,15 @@ impl Case {
         self.mean_error()?;
         let (low, high) = (self.row.mean_error_low?, self.row.mean_error_high?);
         (low.is_finite() && high.is_finite()).then_some((low, high))
+    }
+
+    /// How the case reads (q1, q2): its `q_convention`, the default when
+    /// it names none.
+    pub fn reading(&self) -> String {
+        match self.param(Q_CONVENTION_PARAM) {
+            v if v.is_empty() => DEFAULT_Q_CONVENTION.to_owned(),
+            v => v,
+        }
     }
 
     /// The value of parameter `name` as text ("" when absent).
@@ -288,6 +303,22 @@ impl Study {
             .collect()
     }
 
+    /// The readings of (q1, q2) among the cases, in axis order (one when
+    /// the study does not vary them).
+    pub fn readings(&self) -> Vec<String> {
+        let mut readings: Vec<String> = Vec::new();
+        for value in self.values_of(Q_CONVENTION_PARAM) {
+            let reading = match value.is_empty() {
+                true => DEFAULT_Q_CONVENTION.to_owned(),
+                false => value,
+            };
+            if !readings.contains(&reading) {
+                readings.push(reading);
+            }
+        }
+        readings
+    }
+
     /// The case with the lowest mean error.
     pub fn best(&self) -> Option<&Case> {
         self.cases.first().filter(|c| c.mean_error().is_some())
@@ -296,6 +327,33 @@ impl Study {
     /// The case called `id`.
     pub fn case(&self, id: &str) -> Option<&Case> {
         self.cases.iter().find(|c| c.row.case_id == id)
+    }
+
+    /// The experiment's front per reference time, (t_exp s, x m): from the
+    /// reference's profiles when it is loaded, else the `front_exp` the
+    /// cases' metrics recorded (the first case that has any).
+    pub fn experiment_fronts(&self) -> Vec<(f64, f64)> {
+        if let Some(reference) = &self.reference {
+            return reference
+                .profiles
+                .iter()
+                .filter_map(|p| {
+                    front_position(p.x(), p.y(), reference.depth, DEFAULT_FRONT_THRESHOLD)
+                        .map(|x| (p.time, x))
+                })
+                .collect();
+        }
+        self.cases
+            .iter()
+            .filter_map(|c| c.metrics.as_ref())
+            .map(|m| {
+                m.per_time
+                    .iter()
+                    .filter_map(|t| Some((t.t_exp, t.front_exp?)))
+                    .collect::<Vec<_>>()
+            })
+            .find(|fronts| !fronts.is_empty())
+            .unwrap_or_default()
     }
 
     /// Number of reference times (profiles).

@@ -16,7 +16,7 @@ pub use mean_error::{
 pub use pressure::{noise_figure, probe_figure};
 pub use profiles::{case_figure, profile_figure, surface_figures};
 pub use resolution::convergence_figures;
-pub use time_series::{error_time_figure, front_time_figure};
+pub use time_series::{error_time_figure, front_time_figure, reading_front_figures};
 pub use velocity_field::field_figure;
 
 use serde::Serialize;

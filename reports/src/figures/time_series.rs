@@ -1,21 +1,25 @@
 //! The overlap error and the wave-front position against time, every case
 //! (the front beside the experiment's and Stoker's bore).
 
-use wetbed_reference::{DEFAULT_FRONT_THRESHOLD, G, Stoker, X_GATE, front_position};
+use wetbed_reference::{DEFAULT_FRONT_THRESHOLD, G, Stoker, X_GATE};
 
-use super::{BuiltFigure, EXPERIMENT_GREY, FigureKind};
+use super::{BuiltFigure, EXPERIMENT_GREY, FigureKind, file_stem};
 use crate::plot::{Figure, Layer, Panel, SeriesLabelPosition, XyPanel, color_for};
 use crate::study::{Case, Study};
 
 /// One line per finished case, coloured by its pair, drawn pair by pair so
 /// the legend lists the pairs in order (one entry each).
-fn case_lines(study: &Study, series: impl Fn(&Case) -> Vec<(f64, f64)>) -> Vec<Layer> {
+fn case_lines(
+    study: &Study,
+    keep: &dyn Fn(&Case) -> bool,
+    series: impl Fn(&Case) -> Vec<(f64, f64)>,
+) -> Vec<Layer> {
     let mut layers = Vec::new();
     for pair in &study.pairs {
         let of_pair = study
             .cases
             .iter()
-            .filter(|c| c.row.is_ok() && c.pair() == *pair);
+            .filter(|c| c.row.is_ok() && c.pair() == *pair && keep(c));
         for (i, case) in of_pair.enumerate() {
             layers.push(Layer::Lines {
                 label: if i == 0 { pair.clone() } else { String::new() },
@@ -30,7 +34,7 @@ fn case_lines(study: &Study, series: impl Fn(&Case) -> Vec<(f64, f64)>) -> Vec<L
 
 /// Error against time for every case.
 pub fn error_time_figure(study: &Study) -> BuiltFigure {
-    let layers = case_lines(study, |c| {
+    let layers = case_lines(study, &|_| true, |c| {
         c.row
             .t_exp
             .iter()
@@ -65,7 +69,46 @@ pub fn error_time_figure(study: &Study) -> BuiltFigure {
 /// its profiles) and the Stoker bore (its t = 0 is the simulation's, so it
 /// is drawn at t_exp = t + shift).
 pub fn front_time_figure(study: &Study) -> BuiltFigure {
-    let mut layers = case_lines(study, |c| {
+    fronts_of(
+        study,
+        &|_| true,
+        "front_vs_time",
+        "Wave-front position against time".to_owned(),
+        "Cases",
+    )
+}
+
+/// The front figure of each reading of (q1, q2) when the study varies it
+/// (the paper's claims about the front depend on the reading); none when
+/// it does not, the figure of every case being that reading's.
+pub fn reading_front_figures(study: &Study) -> Vec<BuiltFigure> {
+    let readings = study.readings();
+    if readings.len() < 2 {
+        return Vec::new();
+    }
+    readings
+        .iter()
+        .map(|reading| {
+            fronts_of(
+                study,
+                &|c| c.reading() == *reading,
+                &format!("front_vs_time_{}", file_stem(reading)),
+                format!("Wave-front position against time, q_convention = {reading}"),
+                &format!("Cases with q_convention = {reading}"),
+            )
+        })
+        .collect()
+}
+
+/// The front figure of the cases `keep` accepts.
+fn fronts_of(
+    study: &Study,
+    keep: &dyn Fn(&Case) -> bool,
+    stem: &str,
+    title: String,
+    which: &str,
+) -> BuiltFigure {
+    let mut layers = case_lines(study, keep, |c| {
         c.row
             .t_exp
             .iter()
@@ -79,15 +122,8 @@ pub fn front_time_figure(study: &Study) -> BuiltFigure {
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &t| {
             (a.min(t), b.max(t))
         });
-    if let Some(reference) = &study.reference {
-        let fronts = reference
-            .profiles
-            .iter()
-            .filter_map(|p| {
-                front_position(p.x(), p.y(), reference.depth, DEFAULT_FRONT_THRESHOLD)
-                    .map(|x| (p.time, x))
-            })
-            .collect();
+    let fronts = study.experiment_fronts();
+    if !fronts.is_empty() {
         layers.push(Layer::Markers {
             label: "experiment".to_owned(),
             points: fronts,
@@ -117,8 +153,8 @@ pub fn front_time_figure(study: &Study) -> BuiltFigure {
     }
     BuiltFigure {
         figure: Figure {
-            stem: "front_vs_time".to_owned(),
-            title: "Wave-front position against time".to_owned(),
+            stem: stem.to_owned(),
+            title,
             panels: vec![Panel::Xy(XyPanel {
                 caption: String::new(),
                 x_label: "experiment time t_exp (s)".to_owned(),
@@ -135,7 +171,7 @@ pub fn front_time_figure(study: &Study) -> BuiltFigure {
         kind: FigureKind::FrontTime,
         case_id: None,
         caption: format!(
-            "Front: the most downstream x where the surface stands {:.0} cm above the bed depth. Cases coloured by EOS x viscosity pair; grey: the experiment's profiles; black: Stoker's bore from the gate at x = {X_GATE} m, drawn at t_exp = t + {:.3} s (shallow water, no gate; in the 0.38 m tank it holds until the rarefaction returns from the back wall, t of about 0.31 s).",
+            "Front: the most downstream x where the surface stands {:.0} cm above the bed depth. {which} coloured by EOS x viscosity pair; grey: the experiment's front (from its profiles, or the front_exp of the cases' metrics); black: Stoker's bore from the gate at x = {X_GATE} m, drawn at t_exp = t + {:.3} s (shallow water, no gate; in the 0.38 m tank it holds until the rarefaction returns from the back wall, t of about 0.31 s).",
             100.0 * DEFAULT_FRONT_THRESHOLD,
             study.shift
         ),
