@@ -494,3 +494,55 @@ pub fn q_pair(case: &Case) -> String {
 fn mean(values: &[f64]) -> Option<f64> {
     (!values.is_empty()).then(|| values.iter().sum::<f64>() / values.len() as f64)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn pressure(largest_abs_pa: f64) -> Evidence {
+        let extremes = PressureExtremes {
+            largest_abs_pa,
+            largest_rms_pa: 0.0,
+        };
+        Evidence::Pressure {
+            wall: Some(extremes),
+            surface: None,
+            cases: 1,
+        }
+    }
+
+    /// 1.9 points barely matter alone and beside a 4-point pair (half: 2),
+    /// not beside a 3-point pair (half: 1.5); 2.0 points never do.
+    #[test]
+    fn barely_matters_is_absolute_and_relative_to_the_pair() {
+        assert!(barely_matters(1.9, None));
+        assert!(barely_matters(1.9, Some(4.0)));
+        assert!(!barely_matters(1.9, Some(3.0)));
+        assert!(!barely_matters(2.0, None));
+    }
+
+    /// Half a decade around 1e6 Pa: 10^5.5 = 3.16e5 to 10^6.5 = 3.16e6.
+    #[test]
+    fn pressures_of_order_1e6_lie_within_half_a_decade() {
+        assert_eq!(pressure(4e5).verdict(), Verdict::Reproduced);
+        assert_eq!(pressure(3e6).verdict(), Verdict::Reproduced);
+        assert_eq!(pressure(3e5).verdict(), Verdict::NotReproduced);
+        assert_eq!(pressure(4e6).verdict(), Verdict::NotReproduced);
+    }
+
+    /// A lead must exceed the 1 cm margin to be ahead; 2 of 3 reduced
+    /// cases failing is a collapse, 1 of 2 is not.
+    #[test]
+    fn fronts_and_collapses_need_more_than_the_margin() {
+        let lead = |lead_m| Evidence::FrontLead { lead_m, cases: 1 }.verdict();
+        assert_eq!(lead(0.011), Verdict::Reproduced);
+        assert_eq!(lead(0.009), Verdict::NotReproduced);
+        let collapse = |failed, twins| Evidence::Collapse { failed, twins }.verdict();
+        assert_eq!(collapse(2, 3), Verdict::Reproduced);
+        assert_eq!(collapse(1, 2), Verdict::NotReproduced);
+        assert_eq!(
+            Evidence::Lacking(Missing::C0Twins).verdict(),
+            Verdict::NotJudged
+        );
+    }
+}
