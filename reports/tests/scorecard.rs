@@ -310,8 +310,9 @@ fn boundary_pressures_are_listed_per_case_and_time() {
 
 /// `wetbed demo`'s `quick` matrix: EOS x (q1, q2) x res {4, 5} at one
 /// reduced c0, no q_convention, metrics without particle pressures. What
-/// it lacks (h, wall scaling, a second c0, pressures) is not judged and
-/// says why; the rest is judged under the one reading, eq13.
+/// it lacks (h, wall scaling, a second c0, a case at the physical c0 for
+/// the fronts, the (1, 1) flow and the pressures) is not judged and says
+/// why; the rest is judged under the one reading, eq13.
 #[test]
 fn the_quick_matrix_says_what_it_cannot_judge() {
     let mut cases = Vec::new();
@@ -336,7 +337,7 @@ fn the_quick_matrix_says_what_it_cannot_judge() {
     let judged: Vec<bool> = rows.iter().map(|r| r["verdict"] != "not judged").collect();
     assert_eq!(
         judged,
-        [true, true, true, false, false, true, true, false, false]
+        [false, true, true, false, false, true, false, false, false]
     );
     for row in rows.iter().filter(|r| r["verdict"] == "not judged") {
         assert!(
@@ -345,12 +346,10 @@ fn the_quick_matrix_says_what_it_cannot_judge() {
         );
         assert_eq!(row["readings"][0]["reading"], "eq13");
     }
-    assert!(
-        rows[7]["ours"]
-            .as_str()
-            .unwrap()
-            .contains("no case has particle pressures")
-    );
+    for k in [0, 6, 7] {
+        let ours = rows[k]["ours"].as_str().unwrap();
+        assert!(ours.contains("physical c0 = 1484 m/s"), "{ours}");
+    }
     assert!(
         rows[8]["ours"]
             .as_str()

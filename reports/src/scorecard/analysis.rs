@@ -28,6 +28,13 @@
 //!   decade of 1e6 Pa (10^5.5 to 10^6.5 Pa).
 //! - *A reduced c0 collapses*: of the cases whose twin at the highest c0
 //!   (every other parameter equal) finished, more than half failed.
+//!
+//! The fronts, the (1, 1) flow and the pressures are judged on the cases at
+//! the paper's physical c0 = [`PHYSICAL_C0`] m/s only (a case that names no
+//! c0 runs at it): the Monaghan viscosity's linear term and the pressure
+//! fluctuations scale with c0, so a reduced-c0 case says nothing about
+//! them. The parameters' effects are judged on every case of the reading:
+//! they compare the study's cases with one another.
 
 use super::Verdict;
 use crate::boundary_pressure::{PressureExtremes, case_boundary_pressure};
@@ -43,6 +50,9 @@ pub const FRONT_MARGIN_M: f64 = 0.01;
 pub const PAPER_PRESSURE_PA: f64 = 1e6;
 /// How far from [`PAPER_PRESSURE_PA`] is still "of that order", decades.
 pub const PRESSURE_ORDER_DECADES: f64 = 0.5;
+
+/// The paper's speed of sound (the solver's default), m/s.
+pub const PHYSICAL_C0: f64 = 1484.0;
 
 /// The parameters whose effect the paper says is small, with their names.
 pub const SMALL_EFFECT_PARAMS: [&str; 3] = ["eos", "h", "wall_scale"];
@@ -64,6 +74,8 @@ pub enum Missing {
     Pressures,
     /// No two cases differ only in c0 with the faster one finished.
     C0Twins,
+    /// No case runs at the physical c0.
+    PhysicalC0,
 }
 
 /// The numbers of one claim under one reading.
@@ -202,6 +214,19 @@ impl<'s> Reading<'s> {
             .filter(|c| c.reading() == reading)
             .collect();
         Self { study, cases }
+    }
+
+    /// The cases of the reading at the physical c0 (none when no case is).
+    pub fn at_physical_c0(&self) -> Option<Self> {
+        let physical = |c: &Case| {
+            let c0 = c.param("c0");
+            c0.is_empty() || c0.parse::<f64>().is_ok_and(|v| v == PHYSICAL_C0)
+        };
+        let cases: Vec<&Case> = self.cases.iter().copied().filter(|c| physical(c)).collect();
+        (!cases.is_empty()).then_some(Self {
+            study: self.study,
+            cases,
+        })
     }
 
     fn finished(&self) -> impl Iterator<Item = &'s Case> + '_ {

@@ -15,7 +15,7 @@ mod wording;
 use serde::Serialize;
 
 use crate::study::Study;
-use analysis::{Evidence, Reading};
+use analysis::{Evidence, Missing, Reading};
 
 /// What the study's numbers say about a claim.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
@@ -92,15 +92,17 @@ impl Claim {
 
     /// The numbers of this claim under `reading`.
     pub fn evidence(self, reading: &Reading) -> Evidence {
+        let physical = || reading.at_physical_c0();
+        let lacking = || Evidence::Lacking(Missing::PhysicalC0);
         match self {
-            Claim::FrontsAhead => reading.fronts_ahead(),
+            Claim::FrontsAhead => physical().map_or_else(lacking, |r| r.fronts_ahead()),
             Claim::ViscosityDominates => reading.viscosity_dominates(),
             Claim::EosBarelyMatters => reading.barely_matters("eos"),
             Claim::HModeBarelyMatters => reading.barely_matters("h"),
             Claim::WallScaleBarelyMatters => reading.barely_matters("wall_scale"),
             Claim::FinerIsWorse => reading.finer_is_worse(),
-            Claim::UnitPairViscous => reading.unit_pair_is_viscous(),
-            Claim::PressureOscillations => reading.pressure_order(),
+            Claim::UnitPairViscous => physical().map_or_else(lacking, |r| r.unit_pair_is_viscous()),
+            Claim::PressureOscillations => physical().map_or_else(lacking, |r| r.pressure_order()),
             Claim::ReducedC0Collapses => reading.reduced_c0_collapses(),
         }
     }

@@ -2,7 +2,7 @@
 //! and "ours" phrased from the numbers of [`super::analysis`].
 
 use super::analysis::{
-    BARELY_MATTERS_POINTS, BARELY_MATTERS_SHARE, Evidence, FRONT_MARGIN_M, Missing,
+    BARELY_MATTERS_POINTS, BARELY_MATTERS_SHARE, Evidence, FRONT_MARGIN_M, Missing, PHYSICAL_C0,
     PRESSURE_ORDER_DECADES,
 };
 use super::{Claim, ReadingVerdict};
@@ -90,6 +90,7 @@ fn missing(what: &Missing) -> String {
         Missing::ResolutionTwins => "no two finished cases differ only in resolution".to_owned(),
         Missing::UnitPair => "the study lacks a (1, 1) case or a case of another (q1, q2)".to_owned(),
         Missing::Pressures => "no case has particle pressures near walls and the surface in its metrics (post-processed before they were recorded?)".to_owned(),
+        Missing::PhysicalC0 => format!("no case of this reading runs at the paper's physical c0 = {PHYSICAL_C0} m/s, where the claim was made"),
         Missing::C0Twins => "no two cases of this reading differ only in c0 with the faster one finished".to_owned(),
     }
 }
@@ -191,7 +192,7 @@ pub(super) fn combined_ours(readings: &[ReadingVerdict], several: bool) -> Strin
 /// The thresholds of the verdicts, for the page.
 pub(super) fn thresholds() -> String {
     format!(
-        "How the verdicts are reached, under each reading of (q1, q2) separately: a parameter's effect is the spread (largest minus smallest) of the mean errors of the groups of finished cases sharing each of its values. It barely matters when that spread is below {BARELY_MATTERS_POINTS} percentage points and below {:.0} % of the (q1, q2) spread (when the pair varies); (q1, q2) dominates when its spread exceeds those of EOS, h mode and wall scaling that vary. Fronts are ahead when the mean front lead exceeds {} (the front's own threshold). Finer resolution is worse when, over pairs of cases differing only in resolution, the finest scores above the coarsest. (1, 1) must score below the other pairs and lag the experiment by more than {} at the coarsest resolution. Pressures are of order 1e6 Pa when the largest particle |p| near walls or on the surface lies within {PRESSURE_ORDER_DECADES} decades of it. A reduced c0 collapses when more than half of the cases whose twin at the highest c0 finished failed. A row is reproduced when some reading reproduces it.",
+        "How the verdicts are reached, under each reading of (q1, q2) separately: a parameter's effect is the spread (largest minus smallest) of the mean errors of the groups of finished cases sharing each of its values. It barely matters when that spread is below {BARELY_MATTERS_POINTS} percentage points and below {:.0} % of the (q1, q2) spread (when the pair varies); (q1, q2) dominates when its spread exceeds those of EOS, h mode and wall scaling that vary. Fronts are ahead when the mean front lead exceeds {} (the front's own threshold). Finer resolution is worse when, over pairs of cases differing only in resolution, the finest scores above the coarsest. (1, 1) must score below the other pairs and lag the experiment by more than {} at the coarsest resolution. Pressures are of order 1e6 Pa when the largest particle |p| near walls or on the surface lies within {PRESSURE_ORDER_DECADES} decades of it. Fronts, the (1, 1) flow and the pressures are judged on the cases at the physical c0 = {PHYSICAL_C0} m/s only (the viscosity and the pressure fluctuations scale with c0). A reduced c0 collapses when more than half of the cases whose twin at the highest c0 finished failed. A row is reproduced when some reading reproduces it.",
         100.0 * BARELY_MATTERS_SHARE,
         cm(FRONT_MARGIN_M),
         cm(FRONT_MARGIN_M)
