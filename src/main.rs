@@ -5,6 +5,7 @@
 //! found by `wetbed snapshot --check`), 2 bad input or usage, 3 a
 //! simulation that blew up.
 
+mod bars;
 mod cmd;
 mod exit;
 

@@ -32,7 +32,13 @@ pub fn execute(args: DemoArgs) -> anyhow::Result<()> {
         ..StudyRequest::default()
     };
     let selection = study::select(&request)?;
-    let done = study::run(&args.out, &selection, args.jobs, false)?;
+    let done = study::run(
+        &args.out,
+        &selection,
+        args.jobs,
+        false,
+        &crate::bars::StudyBars::new(),
+    )?;
     print!("{}", done.describe());
     let report = wetbed_reports::write_report(&args.out)?;
     for warning in &report.warnings {

@@ -95,7 +95,8 @@ pub fn execute(args: StudyArgs) -> anyhow::Result<()> {
             args.shift.unwrap_or(study::engine::DEFAULT_SHIFT),
             args.grid,
         );
-        let done = study::run_import(&out, runs, post, args.jobs, args.retry_failed)?;
+        let bars = crate::bars::StudyBars::new();
+        let done = study::run_import(&out, runs, post, args.jobs, args.retry_failed, &bars)?;
         return print_done(&done, args.json);
     }
     let request = StudyRequest {
@@ -124,7 +125,8 @@ pub fn execute(args: StudyArgs) -> anyhow::Result<()> {
     let out = args
         .out
         .ok_or_else(|| bad_input("wetbed study: --out STUDY_DIR is needed (or --dry-run)"))?;
-    let done = study::run(&out, &selection, args.jobs, args.retry_failed)?;
+    let bars = crate::bars::StudyBars::new();
+    let done = study::run(&out, &selection, args.jobs, args.retry_failed, &bars)?;
     print_done(&done, args.json)
 }
 

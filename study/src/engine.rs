@@ -10,7 +10,7 @@
 
 use std::path::Path;
 
-use indicatif::ProgressBar;
+use crate::progress::CaseProgress;
 use serde::Serialize;
 use serde_json::Value;
 
@@ -185,7 +185,7 @@ impl Engine for WetbedEngine {
         serde_json::to_value(&self.post).unwrap_or(Value::Null)
     }
 
-    fn run(&self, params: &Params, dir: &Path, bar: &ProgressBar) -> Result<(), String> {
+    fn run(&self, params: &Params, dir: &Path, bar: &dyn CaseProgress) -> Result<(), String> {
         let mut config = case_config(&Value::Object(params.clone()))?;
         config.checkpoint_every = self.checkpoints.interval(&config);
         let mut sink = BarSink(bar);
@@ -207,8 +207,8 @@ impl Engine for WetbedEngine {
         ResumePlan::of(dir).is_ok_and(|plan| plan.continues(&config))
     }
 
-    fn post(&self, dir: &Path, bar: &ProgressBar) -> Result<(), String> {
-        bar.set_position(0);
+    fn post(&self, dir: &Path, bar: &dyn CaseProgress) -> Result<(), String> {
+        bar.fraction(0, 1);
         let defaults = wetbed_postproc::PostOptions::default();
         let options = wetbed_postproc::PostOptions {
             reference: self.post.reference.clone(),
@@ -217,9 +217,8 @@ impl Engine for WetbedEngine {
             ..defaults
         };
         let progress = |done: usize, total: usize| {
-            bar.set_length(total.max(1) as u64);
-            bar.set_position(done as u64);
-            bar.set_message(format!("post {done}/{total}"));
+            bar.fraction(done as u64, total.max(1) as u64);
+            bar.message(&format!("post {done}/{total}"));
         };
         wetbed_postproc::post_run(dir, &options, &progress)
             .map(|_| ())
@@ -228,13 +227,14 @@ impl Engine for WetbedEngine {
 }
 
 /// Shows a run's progress on its bar: simulated time out of t_end.
-struct BarSink<'a>(&'a ProgressBar);
+struct BarSink<'a>(&'a dyn CaseProgress);
 
 impl wetbed_solver::ProgressSink for BarSink<'_> {
     fn update(&mut self, p: &wetbed_solver::Progress) {
         const PER_MILLE: f64 = 1000.0;
-        self.0.set_position((p.time / p.t_end * PER_MILLE) as u64);
-        self.0.set_message(format!(
+        self.0
+            .fraction((p.time / p.t_end * PER_MILLE) as u64, PER_MILLE as u64);
+        self.0.message(&format!(
             "run t = {:.3}/{} s, {:.0} steps/s",
             p.time, p.t_end, p.steps_per_s
         ));

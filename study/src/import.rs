@@ -24,7 +24,7 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use wetbed_io::layout;
 
-use indicatif::ProgressBar;
+use crate::progress::CaseProgress;
 use serde::Serialize;
 use serde_json::{Value, json};
 
@@ -348,14 +348,14 @@ impl Engine for ImportEngine {
             .map(|r| Value::Object(r.params.clone()))
     }
 
-    fn run(&self, _params: &Params, dir: &Path, _bar: &ProgressBar) -> Result<(), String> {
+    fn run(&self, _params: &Params, dir: &Path, _bar: &dyn CaseProgress) -> Result<(), String> {
         Err(format!(
             "{}: an imported run is post-processed, never simulated",
             dir.display()
         ))
     }
 
-    fn post(&self, dir: &Path, bar: &ProgressBar) -> Result<(), String> {
+    fn post(&self, dir: &Path, bar: &dyn CaseProgress) -> Result<(), String> {
         let run = self.run_of(dir)?;
         let source = SourceOptions::named(
             &run.format,
@@ -376,9 +376,8 @@ impl Engine for ImportEngine {
             ..defaults
         };
         let progress = |done: usize, total: usize| {
-            bar.set_length(total.max(1) as u64);
-            bar.set_position(done as u64);
-            bar.set_message(format!("post {done}/{total}"));
+            bar.fraction(done as u64, total.max(1) as u64);
+            bar.message(&format!("post {done}/{total}"));
         };
         wetbed_postproc::post_run(&run.folder, &options, &progress).map_err(|e| e.to_string())?;
         let record = json!({

@@ -16,6 +16,7 @@ pub mod estimate;
 pub mod gather;
 pub mod import;
 pub mod matrix;
+pub mod progress;
 pub mod runner;
 pub mod select;
 pub mod store;
@@ -30,6 +31,7 @@ pub use crate::error::{Result, StudyError};
 use checkpoints::CheckpointPolicy;
 use engine::{PostSettings, WetbedEngine, check_case};
 use matrix::{Case, Matrix};
+use progress::StudyProgress;
 use runner::{CaseOutcome, Parallelism, Summary};
 use select::{Filter, Shard};
 use store::StudyDir;
@@ -192,6 +194,7 @@ pub fn run(
     selection: &Selection,
     jobs: Option<usize>,
     retry_failed: bool,
+    progress: &dyn StudyProgress,
 ) -> crate::Result<StudyDone> {
     if jobs == Some(0) {
         return Err(StudyError::input("--jobs must be at least 1"));
@@ -213,7 +216,14 @@ pub fn run(
         ))
     })?;
     study.write_study_json(&study_json(selection))?;
-    run_cases_of(&study, &selection.cases, &engine, jobs, retry_failed)
+    run_cases_of(
+        &study,
+        &selection.cases,
+        &engine,
+        jobs,
+        retry_failed,
+        progress,
+    )
 }
 
 /// Runs an imported sweep (`wetbed study --import RUNS.csv`, see
@@ -225,6 +235,7 @@ pub fn run_import(
     post: PostSettings,
     jobs: Option<usize>,
     retry_failed: bool,
+    progress: &dyn StudyProgress,
 ) -> crate::Result<StudyDone> {
     if jobs == Some(0) {
         return Err(StudyError::input("--jobs must be at least 1"));
@@ -248,7 +259,7 @@ pub fn run_import(
         "cases": runs.iter().map(|r| r.id.clone()).collect::<Vec<_>>(),
     }))?;
     let cases: Vec<Case> = runs.iter().map(import::ImportedRun::case).collect();
-    run_cases_of(&study, &cases, &engine, jobs, retry_failed)
+    run_cases_of(&study, &cases, &engine, jobs, retry_failed, progress)
 }
 
 /// Computes what is missing of `cases` in `study` with `engine` and
@@ -259,17 +270,19 @@ fn run_cases_of(
     engine: &dyn runner::Engine,
     jobs: Option<usize>,
     retry_failed: bool,
+    progress: &dyn StudyProgress,
 ) -> crate::Result<StudyDone> {
     let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
     let parallelism = Parallelism::new(jobs, cores, cases.len());
-    let progress = indicatif::MultiProgress::new();
     // The table is rewritten as each case ends (one writer at a time), so a
     // study killed part way, e.g. by a batch time limit, leaves a current table.
     let table_lock = std::sync::Mutex::new(());
     let refresh_table = |_: &CaseOutcome| {
         let _one_writer = table_lock.lock().unwrap_or_else(|e| e.into_inner());
         if let Err(e) = write_table(study) {
-            progress.suspend(|| eprintln!("warning: the study table is not up to date: {e:#}"));
+            progress.warn(&format!(
+                "warning: the study table is not up to date: {e:#}"
+            ));
         }
     };
     let outcomes = runner::run_cases(
@@ -278,7 +291,7 @@ fn run_cases_of(
         engine,
         parallelism,
         retry_failed,
-        &progress,
+        progress,
         &refresh_table,
     )?;
     let gathered = write_table(study)?;

@@ -13,7 +13,7 @@ use std::sync::Mutex;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use wetbed_io::layout;
 
-use indicatif::{MultiProgress, ProgressBar, ProgressStyle};
+use crate::progress::{CaseProgress, StudyProgress};
 use serde::Serialize;
 use serde_json::Value;
 
@@ -44,14 +44,14 @@ pub trait Engine: Sync {
     }
     /// Runs the simulation of `params` into `dir`: from its checkpoint when
     /// [`Engine::resumable`] says so, else into the (empty) directory.
-    fn run(&self, params: &Params, dir: &Path, bar: &ProgressBar) -> Result<(), String>;
+    fn run(&self, params: &Params, dir: &Path, bar: &dyn CaseProgress) -> Result<(), String>;
     /// True when `dir` holds a checkpoint of exactly this case, so that an
     /// interrupted run can go on instead of starting again.
     fn resumable(&self, _params: &Params, _dir: &Path) -> bool {
         false
     }
     /// Post-processes the finished run in `dir`.
-    fn post(&self, dir: &Path, bar: &ProgressBar) -> Result<(), String>;
+    fn post(&self, dir: &Path, bar: &dyn CaseProgress) -> Result<(), String>;
 }
 
 /// How many cases at once and on how many threads each.
@@ -188,15 +188,11 @@ pub fn run_cases(
     engine: &dyn Engine,
     parallelism: Parallelism,
     retry_failed: bool,
-    progress: &MultiProgress,
+    progress: &dyn StudyProgress,
     after_each: &(dyn Fn(&CaseOutcome) + Sync),
 ) -> crate::Result<Vec<CaseOutcome>> {
     study.prepare()?;
-    let study_bar = progress.add(ProgressBar::new(cases.len() as u64));
-    study_bar.set_style(bar_style(
-        "{prefix:>12} [{bar:30}] {pos}/{len} cases {msg} ({elapsed})",
-    ));
-    study_bar.set_prefix("study");
+    progress.study_started(cases.len());
     let next = AtomicUsize::new(0);
     let outcomes = Mutex::new(vec![None; cases.len()]);
     let worker = || -> crate::Result<()> {
@@ -208,20 +204,19 @@ pub fn run_cases(
             let Some(case) = cases.get(i) else {
                 return Ok(());
             };
-            let bar = progress.insert_before(&study_bar, ProgressBar::new(1000));
-            bar.set_style(bar_style("{prefix:>12} [{bar:30}] {msg}"));
-            bar.set_prefix(short(&case.id));
             let started = std::time::Instant::now();
-            let outcome = pool.install(|| complete_case(study, case, engine, retry_failed, &bar));
-            bar.finish_and_clear();
-            progress.remove(&bar);
-            let outcome = outcome?;
-            study_bar.inc(1);
-            log_line(progress, &outcome.log_line(started.elapsed().as_secs_f64()));
+            let outcome = {
+                let bar = progress.case_started(&case.id);
+                pool.install(|| complete_case(study, case, engine, retry_failed, bar.as_ref()))?
+            };
+            let failed =
+                failed_so_far(&outcomes) + usize::from(outcome.status == CaseStatus::Failed);
+            progress.case_ended(
+                &outcome,
+                &outcome.log_line(started.elapsed().as_secs_f64()),
+                failed,
+            );
             after_each(&outcome);
-            if outcome.status == CaseStatus::Failed {
-                study_bar.set_message(format!("({} failed)", failed_so_far(&outcomes) + 1));
-            }
             outcomes.lock().expect("no worker panics holding the lock")[i] = Some(outcome);
         }
     };
@@ -232,23 +227,13 @@ pub fn run_cases(
             .map(|h| h.join().expect("a study worker panicked"))
             .collect()
     });
-    study_bar.finish();
+    progress.study_ended();
     results.into_iter().collect::<crate::Result<()>>()?;
     let outcomes = outcomes.into_inner().expect("workers are done");
     Ok(outcomes
         .into_iter()
         .map(|o| o.expect("every case ran"))
         .collect())
-}
-
-/// Prints a line above the bars, or on stderr when there are no bars (a
-/// batch job's log), so every finished case leaves a trace.
-fn log_line(progress: &MultiProgress, line: &str) {
-    if progress.is_hidden() {
-        eprintln!("{line}");
-    } else {
-        let _ = progress.println(line);
-    }
 }
 
 fn failed_so_far(outcomes: &Mutex<Vec<Option<CaseOutcome>>>) -> usize {
@@ -258,21 +243,6 @@ fn failed_so_far(outcomes: &Mutex<Vec<Option<CaseOutcome>>>) -> usize {
         .flatten()
         .filter(|o| o.status == CaseStatus::Failed)
         .count()
-}
-
-/// A bar label that fits the terminal: the end of a long id.
-fn short(id: &str) -> String {
-    let chars: Vec<char> = id.chars().collect();
-    match chars.len() {
-        n if n > 32 => format!("…{}", chars[n - 31..].iter().collect::<String>()),
-        _ => id.to_string(),
-    }
-}
-
-fn bar_style(template: &str) -> ProgressStyle {
-    ProgressStyle::with_template(template)
-        .expect("the bar templates are valid")
-        .progress_chars("=> ")
 }
 
 /// What the study must do for a case, with the keys its record is written with.
@@ -312,7 +282,7 @@ fn complete_case(
     case: &Case,
     engine: &dyn Engine,
     retry_failed: bool,
-    bar: &ProgressBar,
+    bar: &dyn CaseProgress,
 ) -> crate::Result<CaseOutcome> {
     let dir = study.case_dir(&case.id);
     let outcome = |action, status, failure| CaseOutcome {
@@ -368,7 +338,7 @@ fn compute(
     dir: &Path,
     engine: &dyn Engine,
     action: Action,
-    bar: &ProgressBar,
+    bar: &dyn CaseProgress,
 ) -> Result<(), String> {
     let guarded =
         |stage: &str, f: &dyn Fn() -> Result<(), String>| match catch_unwind(AssertUnwindSafe(f)) {
@@ -377,10 +347,10 @@ fn compute(
             Err(panic) => Err(format!("{stage}: panicked: {}", panic_message(&panic))),
         };
     if matches!(action, Action::Ran | Action::Resumed) {
-        bar.set_message("running");
+        bar.message("running");
         guarded("run", &|| engine.run(&case.params, dir, bar))?;
     }
-    bar.set_message("post-processing");
+    bar.message("post-processing");
     guarded("post", &|| engine.post(dir, bar))
 }
 
@@ -434,7 +404,7 @@ mod tests {
         fn post_key(&self) -> Value {
             json!({ "shift": self.shift })
         }
-        fn run(&self, params: &Params, dir: &Path, _: &ProgressBar) -> Result<(), String> {
+        fn run(&self, params: &Params, dir: &Path, _: &dyn CaseProgress) -> Result<(), String> {
             self.runs.fetch_add(1, Ordering::SeqCst);
             if dir.ends_with(self.fail_run) {
                 return Err("blew up at step 7".into());
@@ -442,7 +412,7 @@ mod tests {
             let run = json!({ "status": "finished", "case": params });
             fs::write(layout::run_json(dir), run.to_string()).map_err(|e| e.to_string())
         }
-        fn post(&self, dir: &Path, _: &ProgressBar) -> Result<(), String> {
+        fn post(&self, dir: &Path, _: &dyn CaseProgress) -> Result<(), String> {
             self.posts.fetch_add(1, Ordering::SeqCst);
             assert!(!dir.ends_with(self.panic_post), "index out of bounds");
             fs::create_dir_all(layout::post_dir(dir)).map_err(|e| e.to_string())?;
@@ -469,7 +439,7 @@ mod tests {
 
     fn run(study: &StudyDir, engine: &FakeEngine, retry: bool) -> Summary {
         let par = Parallelism::new(Some(2), 2, 3);
-        let progress = MultiProgress::with_draw_target(indicatif::ProgressDrawTarget::hidden());
+        let progress = crate::progress::Lines;
         let ended = AtomicUsize::new(0);
         let count = |_: &CaseOutcome| {
             ended.fetch_add(1, Ordering::SeqCst);
@@ -564,13 +534,13 @@ mod tests {
         fn post_key(&self) -> Value {
             self.0.post_key()
         }
-        fn run(&self, params: &Params, dir: &Path, bar: &ProgressBar) -> Result<(), String> {
+        fn run(&self, params: &Params, dir: &Path, bar: &dyn CaseProgress) -> Result<(), String> {
             self.0.run(params, dir, bar)
         }
         fn resumable(&self, _: &Params, dir: &Path) -> bool {
             dir.join("checkpoint").is_file()
         }
-        fn post(&self, dir: &Path, bar: &ProgressBar) -> Result<(), String> {
+        fn post(&self, dir: &Path, bar: &dyn CaseProgress) -> Result<(), String> {
             self.0.post(dir, bar)
         }
     }
@@ -585,7 +555,7 @@ mod tests {
         fs::write(dir.join("checkpoint"), "state").unwrap();
         let engine = ResumingEngine(FakeEngine::new());
         let par = Parallelism::new(Some(1), 1, 3);
-        let progress = MultiProgress::with_draw_target(indicatif::ProgressDrawTarget::hidden());
+        let progress = crate::progress::Lines;
         let outcomes =
             run_cases(&study, &cases(), &engine, par, false, &progress, &|_| {}).unwrap();
         let summary = Summary::of(&outcomes);
