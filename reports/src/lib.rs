@@ -14,7 +14,7 @@
 //! a [`plot::Figure`] (a grid of x-y, bar or field panels) built by a
 //! function of [`figures`] (one module per figure family) and drawn by
 //! [`plot::render`]; Figure 9 accepts an uncertainty interval per bar
-//! ([`figures::Fig9Bar::low`]/`high`).
+//! ([`figures::MeanErrorBar::low`]/`high`).
 //! [`surfaces`] draws a single run's surfaces (gauges, the animated GIF)
 //! from the numbers `wetbed_postproc` computed.
 

@@ -12,7 +12,7 @@ use crate::atomic::write_bytes_atomically;
 use crate::boundary_pressure::{CaseBoundaryPressure, PressureExtremes, boundary_pressures};
 use crate::convergence::{ConvergenceNumbers, convergence_numbers};
 use crate::figures::{
-    BuiltFigure, Fig9Numbers, FigureKind, case_figure, convergence_figures, error_time_figure,
+    BuiltFigure, FigureKind, MeanErrorNumbers, case_figure, convergence_figures, error_time_figure,
     field_figure, fig9_axes, fig9_figure, fig9_numbers, front_time_figure, noise_figure,
     probe_figure, reading_front_figures, surface_figures,
 };
@@ -72,7 +72,7 @@ struct FiguresJson<'a> {
     best_case: Option<&'a str>,
     shift: f64,
     figures: Vec<FigureEntry<'a>>,
-    figure9: &'a [Fig9Numbers],
+    figure9: &'a [MeanErrorNumbers],
     instrument_floor: &'a [InstrumentShare],
     convergence: &'a ConvergenceNumbers,
     pressure_noise: &'a [NoiseGroup],
@@ -129,7 +129,7 @@ pub fn write_report_with(
     let field_time = options.field_time.unwrap_or(times / 2);
 
     let mut warnings = Vec::new();
-    let numbers: Vec<Fig9Numbers> = fig9_axes(&study)
+    let numbers: Vec<MeanErrorNumbers> = fig9_axes(&study)
         .iter()
         .map(|a| fig9_numbers(&study, a))
         .collect();

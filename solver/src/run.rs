@@ -12,7 +12,7 @@ use crate::output::manifest::{
     DumpEntry, FORMAT_VERSION, ParticleCounts, ProbeEntry, RunManifest, RunStatus, write_manifest,
 };
 use crate::output::vtk::write_vtp;
-use crate::output::{Snapshot, TEMPORARY_PREFIX};
+use crate::output::{DumpSnapshot, TEMPORARY_PREFIX};
 use crate::particles::kind;
 use crate::probe::{Probe, probe_point};
 use crate::simulation::Simulation;
@@ -201,7 +201,7 @@ fn drive(
         }
         timed(&mut || {
             let entry = DumpEntry::numbered(index, sim.time());
-            let snapshot = Snapshot::of(&sim);
+            let snapshot = DumpSnapshot::of(&sim);
             write_parquet(&out_dir.join(&entry.file), &snapshot)?;
             if case.vtk {
                 write_vtp(&out_dir.join(dump_file(index, "vtp")), &snapshot)?;

@@ -15,7 +15,7 @@ use wetbed_solver::{CaseConfig, Geometry, Simulation};
 
 use super::Selection;
 use super::engine::WetbedEngine;
-use super::runner::{Engine, plan};
+use super::runner::{CaseEngine, plan};
 use super::store::{CasePlan, StudyDir};
 
 /// Bytes per particle and dump: the raw width of a dump row (`id` u32 4,
@@ -184,7 +184,7 @@ pub fn ensure_room(dir: &Path, estimate: &DiskEstimate) -> Result<(), String> {
 pub fn estimate_study(
     study: Option<&StudyDir>,
     selection: &Selection,
-    engine: &dyn Engine,
+    engine: &dyn CaseEngine,
     retry_failed: bool,
 ) -> crate::Result<DiskEstimate> {
     let grid = selection

@@ -1,4 +1,4 @@
-//! The real [`Engine`]: `wetbed_solver::run_case` and
+//! The real [`CaseEngine`]: `wetbed_solver::run_case` and
 //! `wetbed_postproc::post_run`, plus the study's choices of reference and
 //! dump times.
 //!
@@ -17,7 +17,7 @@ use serde_json::Value;
 use wetbed_solver::resume::ResumePlan;
 
 use super::matrix::{Matrix, Params};
-use super::runner::Engine;
+use super::runner::CaseEngine;
 use crate::checkpoints::CheckpointPolicy;
 
 /// The paper's time shift t_exp - t_sim, s (section 2.4), post's default.
@@ -171,7 +171,7 @@ fn depths(matrix: &Matrix) -> Vec<f64> {
     depths
 }
 
-impl Engine for WetbedEngine {
+impl CaseEngine for WetbedEngine {
     fn canonical_case(&self, case: &Value) -> Result<Value, String> {
         // The checkpoint interval is not part of a case's identity: turning
         // checkpoints on or changing their interval never re-runs a case.

@@ -30,7 +30,7 @@ use serde_json::{Value, json};
 
 use super::engine::PostSettings;
 use super::matrix::{Case, Params, folder_name_problem};
-use super::runner::Engine;
+use super::runner::CaseEngine;
 use crate::error::StudyError;
 use wetbed_postproc::read::{FORMATS, SourceOptions, parse_tank};
 
@@ -328,7 +328,7 @@ impl ImportEngine {
     }
 }
 
-impl Engine for ImportEngine {
+impl CaseEngine for ImportEngine {
     fn canonical_case(&self, case: &Value) -> Result<Value, String> {
         Ok(case.clone())
     }

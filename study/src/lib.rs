@@ -5,7 +5,7 @@
 //! TOML matrix into cases with stable ids, [`select`] narrows them
 //! (`--filter`, `--shard`), [`store`] decides per case what is left to do
 //! from what is on disk, [`runner`] computes the rest in parallel through an
-//! [`runner::Engine`]. No physics and no geometry here: the solver and the
+//! [`runner::CaseEngine`]. No physics and no geometry here: the solver and the
 //! post-processor do the work.
 
 pub mod checkpoints;
@@ -267,7 +267,7 @@ pub fn run_import(
 fn run_cases_of(
     study: &StudyDir,
     cases: &[Case],
-    engine: &dyn runner::Engine,
+    engine: &dyn runner::CaseEngine,
     jobs: Option<usize>,
     retry_failed: bool,
     progress: &dyn StudyProgress,

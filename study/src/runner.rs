@@ -24,14 +24,14 @@ use super::store::{
 
 /// What computes a case: the solver and the post-processor behind one face,
 /// so the orchestration can be tested without them.
-pub trait Engine: Sync {
+pub trait CaseEngine: Sync {
     /// The canonical JSON of a case configuration (defaults filled in, as the
     /// solver would write it to `run.json`), or why it is not a valid case.
     fn canonical_case(&self, case: &Value) -> Result<Value, String>;
     /// The post-processing options every case of the study gets, as JSON.
     fn post_key(&self) -> Value;
     /// The post-processing options of `case` (stored in its record: a
-    /// change posts it again); the study's [`Engine::post_key`] unless the
+    /// change posts it again); the study's [`CaseEngine::post_key`] unless the
     /// engine gives each case its own (an imported run's source).
     fn case_post_key(&self, _case: &Case) -> Value {
         self.post_key()
@@ -43,7 +43,7 @@ pub trait Engine: Sync {
         finished_run_case(dir).and_then(|stored| self.canonical_case(&stored).ok())
     }
     /// Runs the simulation of `params` into `dir`: from its checkpoint when
-    /// [`Engine::resumable`] says so, else into the (empty) directory.
+    /// [`CaseEngine::resumable`] says so, else into the (empty) directory.
     fn run(&self, params: &Params, dir: &Path, bar: &dyn CaseProgress) -> Result<(), String>;
     /// True when `dir` holds a checkpoint of exactly this case, so that an
     /// interrupted run can go on instead of starting again.
@@ -185,7 +185,7 @@ impl Summary {
 pub fn run_cases(
     study: &StudyDir,
     cases: &[Case],
-    engine: &dyn Engine,
+    engine: &dyn CaseEngine,
     parallelism: Parallelism,
     retry_failed: bool,
     progress: &dyn StudyProgress,
@@ -259,7 +259,7 @@ pub struct Planned {
 pub fn plan(
     study: &StudyDir,
     case: &Case,
-    engine: &dyn Engine,
+    engine: &dyn CaseEngine,
     retry_failed: bool,
 ) -> crate::Result<Planned> {
     let canonical = engine
@@ -280,7 +280,7 @@ pub fn plan(
 fn complete_case(
     study: &StudyDir,
     case: &Case,
-    engine: &dyn Engine,
+    engine: &dyn CaseEngine,
     retry_failed: bool,
     bar: &dyn CaseProgress,
 ) -> crate::Result<CaseOutcome> {
@@ -336,7 +336,7 @@ fn complete_case(
 fn compute(
     case: &Case,
     dir: &Path,
-    engine: &dyn Engine,
+    engine: &dyn CaseEngine,
     action: Action,
     bar: &dyn CaseProgress,
 ) -> Result<(), String> {
@@ -392,7 +392,7 @@ mod tests {
         }
     }
 
-    impl Engine for FakeEngine {
+    impl CaseEngine for FakeEngine {
         fn canonical_case(&self, case: &Value) -> Result<Value, String> {
             let mut case = case.clone();
             case.as_object_mut()
@@ -527,7 +527,7 @@ mod tests {
     /// An engine that can resume a case whose directory holds `checkpoint`.
     struct ResumingEngine(FakeEngine);
 
-    impl Engine for ResumingEngine {
+    impl CaseEngine for ResumingEngine {
         fn canonical_case(&self, case: &Value) -> Result<Value, String> {
             self.0.canonical_case(case)
         }

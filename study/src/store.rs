@@ -176,7 +176,7 @@ pub fn write_record(case_dir: &Path, record: &CaseRecord) -> io::Result<()> {
 /// `case` is the canonical configuration the case must have; `finished` is
 /// the canonical configuration of the finished run the case directory
 /// holds (`None`: none; the engine knows where a run is, see
-/// `Engine::finished_case`). `post` is the post-processing options.
+/// `CaseEngine::finished_case`). `post` is the post-processing options.
 pub fn plan_case(
     case_dir: &Path,
     case: &Value,

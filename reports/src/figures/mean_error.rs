@@ -9,7 +9,7 @@ use crate::study::{Case, PAIR_PARAMS, RESOLUTION_PARAM, Study};
 
 /// One bar of Figure 9 with the cases behind it.
 #[derive(Debug, Clone, Serialize)]
-pub struct Fig9Bar {
+pub struct MeanErrorBar {
     /// EOS x viscosity pair.
     pub pair: String,
     /// Mean of the cases' mean errors (fraction); `None` if none finished.
@@ -35,20 +35,20 @@ pub struct Fig9Bar {
 
 /// The bars of one group of Figure 9 (one value of the grouping axis).
 #[derive(Debug, Clone, Serialize)]
-pub struct Fig9Group {
+pub struct MeanErrorGroup {
     /// The value of the grouping parameter.
     pub value: String,
     /// One bar per EOS x viscosity pair.
-    pub bars: Vec<Fig9Bar>,
+    pub bars: Vec<MeanErrorBar>,
 }
 
 /// Figure 9 grouped by one parameter, as numbers.
 #[derive(Debug, Clone, Serialize)]
-pub struct Fig9Numbers {
+pub struct MeanErrorNumbers {
     /// The grouping parameter (`res`, `wall_scale`, `h`, ...; empty: all cases).
     pub axis: String,
     /// Groups in axis order.
-    pub groups: Vec<Fig9Group>,
+    pub groups: Vec<MeanErrorGroup>,
 }
 
 /// Mean of finite values; `None` when there is none.
@@ -105,7 +105,7 @@ pub fn fig9_axes(study: &Study) -> Vec<String> {
 
 /// The numbers of Figure 9 grouped by `axis` (empty: one group of all
 /// cases): per group and pair, the mean of the finished cases' mean errors.
-pub fn fig9_numbers(study: &Study, axis: &str) -> Fig9Numbers {
+pub fn fig9_numbers(study: &Study, axis: &str) -> MeanErrorNumbers {
     let values = study.values_of(axis);
     let groups = values
         .into_iter()
@@ -130,7 +130,7 @@ pub fn fig9_numbers(study: &Study, axis: &str) -> Fig9Numbers {
                         bands.unwrap_or_default().into_iter().unzip();
                     let floors: Option<Vec<f64>> =
                         scored.iter().map(|c| c.row.mean_error_floor).collect();
-                    Fig9Bar {
+                    MeanErrorBar {
                         pair: pair.clone(),
                         mean_error: mean(&errors),
                         min: errors.iter().copied().reduce(f64::min),
@@ -143,17 +143,17 @@ pub fn fig9_numbers(study: &Study, axis: &str) -> Fig9Numbers {
                     }
                 })
                 .collect();
-            Fig9Group { value, bars }
+            MeanErrorGroup { value, bars }
         })
         .collect();
-    Fig9Numbers {
+    MeanErrorNumbers {
         axis: axis.to_owned(),
         groups,
     }
 }
 
 /// Figure 9 drawn from its numbers: bars in percent with their values.
-pub fn fig9_figure(study: &Study, numbers: &Fig9Numbers) -> BuiltFigure {
+pub fn fig9_figure(study: &Study, numbers: &MeanErrorNumbers) -> BuiltFigure {
     let percent = |v: Option<f64>| v.map(|v| 100.0 * v);
     let groups = numbers
         .groups

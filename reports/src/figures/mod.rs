@@ -11,7 +11,8 @@ mod time_series;
 mod velocity_field;
 
 pub use mean_error::{
-    Fig9Bar, Fig9Group, Fig9Numbers, fig9_axes, fig9_figure, fig9_numbers, same_grouping,
+    MeanErrorBar, MeanErrorGroup, MeanErrorNumbers, fig9_axes, fig9_figure, fig9_numbers,
+    same_grouping,
 };
 pub use pressure::{noise_figure, probe_figure};
 pub use profiles::{case_figure, profile_figure, surface_figures};

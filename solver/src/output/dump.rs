@@ -4,7 +4,7 @@ use std::path::Path;
 
 use polars::prelude::*;
 
-use super::{Snapshot, write_atomically};
+use super::{DumpSnapshot, write_atomically};
 use crate::error::SolverError;
 
 /// The dump's columns, in order.
@@ -12,7 +12,7 @@ pub const COLUMNS: [&str; 10] = ["id", "kind", "x", "y", "vx", "vy", "rho", "p",
 
 /// Writes one dump: `id` u32, `kind` u8, `x y vx vy rho p h m` f64, one row
 /// per particle in id order; atomically.
-pub fn write_parquet(path: &Path, s: &Snapshot) -> Result<(), SolverError> {
+pub fn write_parquet(path: &Path, s: &DumpSnapshot) -> Result<(), SolverError> {
     let mut frame = df!(
         "id" => &s.id,
         "kind" => &s.kind,
@@ -42,7 +42,7 @@ mod tests {
     fn columns_and_types_round_trip() {
         let dir = tempfile::tempdir().unwrap();
         let path = dir.path().join("00000.parquet");
-        let s = Snapshot {
+        let s = DumpSnapshot {
             id: vec![0, 1],
             kind: vec![0, 0],
             x: vec![0.1, 0.2],

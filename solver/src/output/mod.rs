@@ -25,7 +25,7 @@ pub fn write_atomically(
 
 /// The particle fields of a dump, in id order (one row per particle).
 #[derive(Debug, Clone, Default)]
-pub struct Snapshot {
+pub struct DumpSnapshot {
     /// Particle id.
     pub id: Vec<u32>,
     /// Kind: 0 fluid, 1 wall, 2 gate.
@@ -48,9 +48,9 @@ pub struct Snapshot {
     pub m: Vec<f64>,
 }
 
-impl Snapshot {
+impl DumpSnapshot {
     /// The state of a simulation, sorted back into id order.
-    pub fn of(sim: &crate::simulation::Simulation) -> Snapshot {
+    pub fn of(sim: &crate::simulation::Simulation) -> DumpSnapshot {
         let p = sim.particles();
         let n = p.len();
         let mut at = vec![0usize; n];
@@ -58,7 +58,7 @@ impl Snapshot {
             at[id as usize] = k;
         }
         let col = |v: &[f64]| at.iter().map(|&k| v[k]).collect::<Vec<f64>>();
-        Snapshot {
+        DumpSnapshot {
             id: (0..n as u32).collect(),
             kind: at.iter().map(|&k| p.kind[k]).collect(),
             x: col(&p.x),

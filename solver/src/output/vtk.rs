@@ -7,11 +7,11 @@ use vtkio::model::{
     PolyDataPiece, Version, VertexNumbers, Vtk,
 };
 
-use super::{Snapshot, write_atomically};
+use super::{DumpSnapshot, write_atomically};
 use crate::error::SolverError;
 
 /// Writes the snapshot as PolyData with point arrays id, kind, velocity, rho, p, h, m; atomically.
-pub fn write_vtp(path: &Path, s: &Snapshot) -> Result<(), SolverError> {
+pub fn write_vtp(path: &Path, s: &DumpSnapshot) -> Result<(), SolverError> {
     let n = s.x.len();
     let points: Vec<f64> = (0..n).flat_map(|i| [s.x[i], s.y[i], 0.0]).collect();
     let velocity: Vec<f64> = (0..n).flat_map(|i| [s.vx[i], s.vy[i], 0.0]).collect();
@@ -72,7 +72,7 @@ mod tests {
     fn writes_polydata_that_reads_back() {
         let dir = tempfile::tempdir().unwrap();
         let path = dir.path().join("00001.vtp");
-        let s = Snapshot {
+        let s = DumpSnapshot {
             id: vec![0, 1, 2],
             kind: vec![0; 3],
             x: vec![0.0, 0.1, 0.2],
