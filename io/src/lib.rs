@@ -29,4 +29,4 @@ pub use atomic::{
     Pending, TEMPORARY_PREFIX, WriteError, sync_directory, write_atomically, write_bytes_atomically,
 };
 pub use locate::line_column;
-pub use read_error::ReadError;
+pub use read_error::{Found, ReadError, parse_json, read_text};

@@ -79,7 +79,7 @@ impl std::error::Error for ReadError {
 
 /// Reads `path` as text, refusing a file larger than `max_bytes` (a file
 /// that big is not this contract's and is not read into memory).
-pub(crate) fn read_text(path: &Path, max_bytes: u64, what: &str) -> Result<String, ReadError> {
+pub fn read_text(path: &Path, max_bytes: u64, what: &str) -> Result<String, ReadError> {
     let size = std::fs::metadata(path)
         .map_err(|e| ReadError::io(path, e))?
         .len();
@@ -90,4 +90,32 @@ pub(crate) fn read_text(path: &Path, max_bytes: u64, what: &str) -> Result<Strin
         ));
     }
     std::fs::read_to_string(path).map_err(|e| ReadError::io(path, e))
+}
+
+/// Parses `text`, read from `path`, as JSON; a syntax or type error names
+/// the line and the column.
+pub fn parse_json<T: serde::de::DeserializeOwned>(path: &Path, text: &str) -> Result<T, ReadError> {
+    serde_json::from_str(text).map_err(|e| {
+        ReadError::invalid(
+            path,
+            format!("line {}, column {}: {e}", e.line(), e.column()),
+        )
+    })
+}
+
+/// A read whose file may rightly be absent: `Ok(None)` when it does not
+/// exist, every other error kept.
+pub trait Found<T> {
+    /// The value, `None` for a missing file.
+    fn found(self) -> Result<Option<T>, ReadError>;
+}
+
+impl<T> Found<T> for Result<T, ReadError> {
+    fn found(self) -> Result<Option<T>, ReadError> {
+        match self {
+            Ok(value) => Ok(Some(value)),
+            Err(e) if e.is_not_found() => Ok(None),
+            Err(e) => Err(e),
+        }
+    }
 }

@@ -14,7 +14,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::layout;
 use crate::locate::line_of;
-use crate::read_error::{ReadError, read_text};
+use crate::read_error::{ReadError, parse_json, read_text};
 
 /// Version of the manifest's layout.
 pub const FORMAT_VERSION: u32 = 1;
@@ -188,12 +188,7 @@ impl<Case: DeserializeOwned + Default> RunManifest<Case> {
     /// [`RunManifest::read`] of a manifest by its own path.
     pub fn read_file(path: &Path) -> Result<Self, ReadError> {
         let text = read_text(path, MAX_BYTES, "run manifest")?;
-        let run: Self = serde_json::from_str(&text).map_err(|e| {
-            ReadError::invalid(
-                path,
-                format!("line {}, column {}: {e}", e.line(), e.column()),
-            )
-        })?;
+        let run: Self = parse_json(path, &text)?;
         check_dump_times(&run.dumps, &text).map_err(|message| ReadError::invalid(path, message))?;
         Ok(run)
     }

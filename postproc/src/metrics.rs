@@ -8,6 +8,8 @@ use std::path::Path;
 use serde::{Deserialize, Serialize};
 
 use crate::pressure::BoundaryPressures;
+use wetbed_io::Found as _;
+
 use crate::{Floor, PostError};
 
 /// One profile time in `metrics.json`.
@@ -132,22 +134,10 @@ impl Metrics {
     /// line and the column.
     pub fn read(post_dir: &Path) -> Result<Option<Metrics>, PostError> {
         let path = wetbed_io::layout::metrics_json(post_dir);
-        let text = match std::fs::metadata(&path) {
-            Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(None),
-            Err(e) => return Err(PostError::io(&path, e)),
-            Ok(meta) if meta.len() > Self::MAX_BYTES => {
-                return Err(PostError::input(
-                    &path,
-                    format!("{} bytes: too large for a metrics file", meta.len()),
-                ));
-            }
-            Ok(_) => std::fs::read_to_string(&path).map_err(|e| PostError::io(&path, e))?,
+        let Some(text) = wetbed_io::read_text(&path, Self::MAX_BYTES, "metrics file").found()?
+        else {
+            return Ok(None);
         };
-        serde_json::from_str(&text).map(Some).map_err(|e| {
-            PostError::input(
-                &path,
-                format!("line {}, column {}: {e}", e.line(), e.column()),
-            )
-        })
+        Ok(Some(wetbed_io::parse_json(&path, &text)?))
     }
 }

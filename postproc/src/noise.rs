@@ -8,6 +8,7 @@
 
 use std::path::Path;
 
+use wetbed_io::Found as _;
 use wetbed_io::probe_csv::ProbeSeries;
 
 use crate::PostError;
@@ -69,10 +70,8 @@ fn standard_deviation(v: &[f64]) -> f64 {
 /// (no fluid reached the probe). A file that is there but does not read is
 /// an error naming it and the line.
 pub fn probe_noise(run_dir: &Path) -> Result<Option<f64>, PostError> {
-    let series = match ProbeSeries::read(&wetbed_io::layout::probe_csv(run_dir)) {
-        Ok(series) => series,
-        Err(e) if e.is_not_found() => return Ok(None),
-        Err(e) => return Err(e.into()),
+    let Some(series) = ProbeSeries::read(&wetbed_io::layout::probe_csv(run_dir)).found()? else {
+        return Ok(None);
     };
     let noise = high_pass_noise(&series.times, &series.pressures, DEFAULT_NOISE_WINDOW_S);
     Ok(noise.is_finite().then_some(noise))

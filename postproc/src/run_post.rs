@@ -115,6 +115,16 @@ pub struct PostOptions {
     pub gauges: Vec<f64>,
 }
 
+impl PostOptions {
+    /// Where the post-processing of `run_dir` goes: `out`, else the run's
+    /// own post folder.
+    pub fn out_dir(&self, run_dir: &Path) -> PathBuf {
+        self.out
+            .clone()
+            .unwrap_or_else(|| wetbed_io::layout::post_dir(run_dir))
+    }
+}
+
 impl Default for PostOptions {
     fn default() -> Self {
         PostOptions {
@@ -290,10 +300,7 @@ pub fn post_run(
         (best.shift, Some(scan))
     };
 
-    let out_dir = opts
-        .out
-        .clone()
-        .unwrap_or_else(|| wetbed_io::layout::post_dir(run_dir));
+    let out_dir = opts.out_dir(run_dir);
     // Everything is written into a staging directory first and published
     // only when every time succeeded: a post that fails half way (a dump
     // missing for one time, a corrupt file) leaves `out_dir` as it was.

@@ -386,10 +386,7 @@ pub fn post_surfaces(
     let source = RunSource::open(run_dir, &opts.source)?;
     let plan = plan(&source, opts, SurfaceTimes::EveryDump)?;
     check_gauges(&opts.gauges, &plan.spec)?;
-    let out_dir = opts
-        .out
-        .clone()
-        .unwrap_or_else(|| wetbed_io::layout::post_dir(run_dir));
+    let out_dir = opts.out_dir(run_dir);
     let staging = output::Staging::new(&out_dir)?;
     let stage_dir = staging.path();
     let total = plan.times.len();

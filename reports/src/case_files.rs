@@ -5,6 +5,7 @@
 
 use std::fs;
 use std::path::{Path, PathBuf};
+use wetbed_io::Found as _;
 use wetbed_io::probe_csv::ProbeSeries;
 use wetbed_io::run_json::RunManifest;
 use wetbed_postproc::Metrics;
@@ -27,11 +28,7 @@ pub fn read_metrics(post_dir: &Path) -> Result<Option<Metrics>, ReportError> {
 /// The run manifest of `case_dir`; `Ok(None)` when it has none (an
 /// imported run).
 pub fn read_run(case_dir: &Path) -> Result<Option<RunManifest>, ReportError> {
-    match RunManifest::read(case_dir) {
-        Ok(run) => Ok(Some(run)),
-        Err(e) if e.is_not_found() => Ok(None),
-        Err(e) => Err(ReportError::content(e.path(), e.message())),
-    }
+    Ok(RunManifest::read(case_dir).found()?)
 }
 
 /// Polylines, each a list of (x, y) points, m.
@@ -195,11 +192,8 @@ pub type Signal = (Vec<f64>, Vec<f64>);
 /// (Pa, NaN where no fluid reached the probe); `Ok(None)` when the run
 /// wrote no probe.
 pub fn read_probe(case_dir: &Path) -> Result<Option<Signal>, ReportError> {
-    match ProbeSeries::read(&wetbed_io::layout::probe_csv(case_dir)) {
-        Ok(series) => Ok(Some((series.times, series.pressures))),
-        Err(e) if e.is_not_found() => Ok(None),
-        Err(e) => Err(ReportError::content(e.path(), e.message())),
-    }
+    let series = ProbeSeries::read(&wetbed_io::layout::probe_csv(case_dir)).found()?;
+    Ok(series.map(|s| (s.times, s.pressures)))
 }
 
 /// The |v| grid of reference time `k` (`grid_kk.parquet`): nodes one row

@@ -76,3 +76,9 @@ impl ReportError {
         }
     }
 }
+
+impl From<wetbed_io::ReadError> for ReportError {
+    fn from(err: wetbed_io::ReadError) -> Self {
+        ReportError::content(err.path(), err.message())
+    }
+}

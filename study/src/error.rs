@@ -27,14 +27,6 @@ impl StudyError {
     pub fn internal(message: impl fmt::Display) -> Self {
         Self::Internal(message.to_string())
     }
-
-    /// The same error with `context: ` in front of its message.
-    pub fn context(self, context: impl fmt::Display) -> Self {
-        match self {
-            Self::Input(m) => Self::Input(format!("{context}: {m}")),
-            Self::Internal(m) => Self::Internal(format!("{context}: {m}")),
-        }
-    }
 }
 
 /// The study library's result.

@@ -16,6 +16,7 @@ use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
+use wetbed_io::Found as _;
 use wetbed_io::layout;
 use wetbed_io::run_json::RunManifest;
 use wetbed_postproc::Metrics;
@@ -86,11 +87,7 @@ pub fn rows(study: &StudyDir) -> crate::Result<Gathered> {
 
 /// The row of a recorded case directory.
 fn row(dir: &Path, record: CaseRecord) -> crate::Result<StudyRow> {
-    let run: Option<RunManifest> = match RunManifest::read(dir) {
-        Ok(run) => Some(run),
-        Err(e) if e.is_not_found() => None,
-        Err(e) => return Err(StudyError::input(e)),
-    };
+    let run: Option<RunManifest> = RunManifest::read(dir).found().map_err(StudyError::input)?;
     let import = read_json::<ImportFacts>(&dir.join(super::import::IMPORT_FILE))
         .map_err(StudyError::input)?;
     let particles = match (&import, &run) {
