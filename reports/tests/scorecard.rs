@@ -141,8 +141,8 @@ const UNIT: (f64, f64) = (1.0, 1.0);
 ///   -0.01. Pair means 0.1175 and 0.0975: 2.0 points; EOS 0.5 (below 1.0):
 ///   barely, dominated. Finer better: not reproduced. (1, 1) lower, and at
 ///   res 4 its front 5 cm behind: reproduced. Fronts: (0.1, 0) 15 cm
-///   ahead, (1, 1) -5 cm at res 4 and +5 cm at res 6: mean (4 x 0.15 - 2 x
-///   0.05 + 2 x 0.05) / 8 = 7.5 cm ahead: reproduced. Wall pressures 1.2e6
+///   ahead, (1, 1) -5 cm at res 4 and +9 cm at res 6: mean 2 cm ahead;
+///   both pairs ahead: reproduced. Wall pressures 1.2e6
 ///   Pa: order 1e6, reproduced. One c0 only: not judged.
 /// - h and wall_scale are not varied: not judged under both.
 fn two_reading_cases() -> Vec<ScoredCase> {
@@ -158,7 +158,7 @@ fn two_reading_cases() -> Vec<ScoredCase> {
                         ("eq13", _, _) => -0.10,
                         (_, false, _) => 0.15,
                         (_, true, 4) => -0.05,
-                        (_, true, _) => 0.05,
+                        (_, true, _) => 0.09,
                     };
                     cases.push(ScoredCase {
                         params: params(convention, eos, q, res, 1484.0),
@@ -246,7 +246,10 @@ fn each_reading_is_judged_on_its_own_and_the_rows_combine_them() {
         ours(1)
     );
     assert!(
-        ours(0).contains("7.5 cm ahead of the experiment over 8 cases"),
+        ours(0).contains(
+            "(0.1, 0) 15.0 cm ahead of the experiment over 4 cases; \
+             (1, 1) 2.0 cm ahead of the experiment over 4 cases"
+        ),
         "{}",
         ours(0)
     );

@@ -78,18 +78,25 @@ pub enum Missing {
     PhysicalC0,
 }
 
+/// One (q1, q2) pair's fronts against the experiment's.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PairLead {
+    /// The pair, as "(q1, q2)".
+    pub pair: String,
+    /// Mean over the pair's cases of their mean front lead, m.
+    pub lead_m: f64,
+    /// Cases with a lead.
+    pub cases: usize,
+}
+
 /// The numbers of one claim under one reading.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Evidence {
     /// The claim cannot be judged.
     Lacking(Missing),
-    /// The fronts against the experiment's.
-    FrontLead {
-        /// Mean over the cases of their mean front lead, m.
-        lead_m: f64,
-        /// Cases with a lead.
-        cases: usize,
-    },
+    /// The fronts against the experiment's, per (q1, q2) pair (the paper
+    /// finds them ahead "for all studied cases").
+    FrontLead(Vec<PairLead>),
     /// The pair's effect beside the others'.
     Dominance {
         /// The (q1, q2) pair's effect, percentage points.
@@ -157,7 +164,9 @@ impl Evidence {
         };
         match self {
             Evidence::Lacking(_) => Verdict::NotJudged,
-            Evidence::FrontLead { lead_m, .. } => judged(*lead_m > FRONT_MARGIN_M),
+            Evidence::FrontLead(pairs) => {
+                judged(!pairs.is_empty() && pairs.iter().all(|p| p.lead_m > FRONT_MARGIN_M))
+            }
             Evidence::Dominance {
                 pair_points,
                 others,
@@ -291,15 +300,34 @@ impl<'s> Reading<'s> {
         mean(&leads)
     }
 
-    /// Fronts ahead of the experiment.
+    /// Fronts ahead of the experiment, each (q1, q2) pair on its own: a
+    /// mean over the pairs would let a fast pair hide a slow one.
     pub fn fronts_ahead(&self) -> Evidence {
-        let leads: Vec<f64> = self.finished().filter_map(|c| self.front_lead(c)).collect();
-        match mean(&leads) {
-            Some(lead_m) => Evidence::FrontLead {
-                lead_m,
-                cases: leads.len(),
-            },
-            None => Evidence::Lacking(Missing::Fronts),
+        let mut by_pair: Vec<(String, Vec<f64>)> = Vec::new();
+        for (case, lead) in self
+            .finished()
+            .filter_map(|c| Some((c, self.front_lead(c)?)))
+        {
+            let pair = q_pair(case);
+            match by_pair.iter_mut().find(|(p, _)| *p == pair) {
+                Some((_, leads)) => leads.push(lead),
+                None => by_pair.push((pair, vec![lead])),
+            }
+        }
+        by_pair.sort_by(|a, b| a.0.cmp(&b.0));
+        let pairs: Vec<PairLead> = by_pair
+            .into_iter()
+            .filter_map(|(pair, leads)| {
+                Some(PairLead {
+                    lead_m: mean(&leads)?,
+                    cases: leads.len(),
+                    pair,
+                })
+            })
+            .collect();
+        match pairs.is_empty() {
+            true => Evidence::Lacking(Missing::Fronts),
+            false => Evidence::FrontLead(pairs),
         }
     }
 
@@ -555,13 +583,21 @@ mod tests {
         assert_eq!(pressure(4e6).verdict(), Verdict::NotReproduced);
     }
 
-    /// A lead must exceed the 1 cm margin to be ahead; 2 of 3 reduced
-    /// cases failing is a collapse, 1 of 2 is not.
+    /// A lead must exceed the 1 cm margin to be ahead, for every pair; 2 of
+    /// 3 reduced cases failing is a collapse, 1 of 2 is not.
     #[test]
     fn fronts_and_collapses_need_more_than_the_margin() {
-        let lead = |lead_m| Evidence::FrontLead { lead_m, cases: 1 }.verdict();
-        assert_eq!(lead(0.011), Verdict::Reproduced);
-        assert_eq!(lead(0.009), Verdict::NotReproduced);
+        let pair = |pair: &str, lead_m| PairLead {
+            pair: pair.to_owned(),
+            lead_m,
+            cases: 1,
+        };
+        let lead = |pairs| Evidence::FrontLead(pairs).verdict();
+        assert_eq!(lead(vec![pair("(0.1, 0)", 0.011)]), Verdict::Reproduced);
+        assert_eq!(lead(vec![pair("(0.1, 0)", 0.009)]), Verdict::NotReproduced);
+        // Every pair must be ahead: a fast pair does not hide a slow one.
+        let mixed = vec![pair("(0.1, 0)", 0.30), pair("(1, 1)", -0.05)];
+        assert_eq!(lead(mixed), Verdict::NotReproduced);
         let collapse = |failed, twins| Evidence::Collapse { failed, twins }.verdict();
         assert_eq!(collapse(2, 3), Verdict::Reproduced);
         assert_eq!(collapse(1, 2), Verdict::NotReproduced);

@@ -31,7 +31,7 @@ pub(super) fn claim(claim: Claim) -> &'static str {
 pub(super) fn paper(claim: Claim) -> &'static str {
     match claim {
         Claim::FrontsAhead => {
-            "At the physical c0 = 1484 m/s the simulated wave fronts run ahead of the experiment's."
+            "At the physical c0 = 1484 m/s the simulated wave front is ahead of the experiment's, \"evident for all studied cases\" (Figure 3)."
         }
         Claim::ViscosityDominates => {
             "The artificial viscosity coefficients (q1, q2) and the resolution change the mean error most (Figure 9)."
@@ -42,15 +42,17 @@ pub(super) fn paper(claim: Claim) -> &'static str {
         }
         Claim::WallScaleBarelyMatters => "The wall segment scaling hardly changes the mean error.",
         Claim::FinerIsWorse => {
-            "The finer resolutions score a higher mean error than the coarse ones."
+            "The finest resolution (L_CD/10) scores the highest mean error (Figure 9), against expectation."
         }
         Claim::UnitPairViscous => {
             "(q1, q2) = (1, 1) scores lower than (0.1, 0), its flow viscous (slow) at coarse resolution."
         }
         Claim::PressureOscillations => {
-            "Particle pressures oscillate by about 1e6 Pa near the walls and the free surface."
+            "Particle pressures oscillate by about +-1e6 Pa, especially near the walls and the free surface."
         }
-        Claim::ReducedC0Collapses => "With a reduced speed of sound the simulation collapses.",
+        Claim::ReducedC0Collapses => {
+            "With a reduced speed of sound, c0 = 10 (g H_ref)^1/2 = 12.1 m/s, the particles collapse (severe contact instabilities)."
+        }
     }
 }
 
@@ -99,8 +101,12 @@ fn missing(what: &Missing) -> String {
 pub(super) fn ours(evidence: &Evidence) -> String {
     match evidence {
         Evidence::Lacking(what) => format!("Not judged: {}.", missing(what)),
-        Evidence::FrontLead { lead_m, cases } => {
-            format!("Mean front {} over {cases} cases.", lead_text(*lead_m))
+        Evidence::FrontLead(pairs) => {
+            let each: Vec<String> = pairs
+                .iter()
+                .map(|p| format!("{} {} over {} cases", p.pair, lead_text(p.lead_m), p.cases))
+                .collect();
+            format!("Mean front: {}.", each.join("; "))
         }
         Evidence::Dominance {
             pair_points,
@@ -192,7 +198,7 @@ pub(super) fn combined_ours(readings: &[ReadingVerdict], several: bool) -> Strin
 /// The thresholds of the verdicts, for the page.
 pub(super) fn thresholds() -> String {
     format!(
-        "How the verdicts are reached, under each reading of (q1, q2) separately: a parameter's effect is the spread (largest minus smallest) of the mean errors of the groups of finished cases sharing each of its values. It barely matters when that spread is below {BARELY_MATTERS_POINTS} percentage points and below {:.0} % of the (q1, q2) spread (when the pair varies); (q1, q2) dominates when its spread exceeds those of EOS, h mode and wall scaling that vary. Fronts are ahead when the mean front lead exceeds {} (the front's own threshold). Finer resolution is worse when, over pairs of cases differing only in resolution, the finest scores above the coarsest. (1, 1) must score below the other pairs and lag the experiment by more than {} at the coarsest resolution. Pressures are of order 1e6 Pa when the largest particle |p| near walls or on the surface lies within {PRESSURE_ORDER_DECADES} decades of it. Fronts, the (1, 1) flow and the pressures are judged on the cases at the physical c0 = {PHYSICAL_C0} m/s only (the viscosity and the pressure fluctuations scale with c0). A reduced c0 collapses when more than half of the cases whose twin at the highest c0 finished failed. A row is reproduced when some reading reproduces it.",
+        "How the verdicts are reached, under each reading of (q1, q2) separately: a parameter's effect is the spread (largest minus smallest) of the mean errors of the groups of finished cases sharing each of its values. It barely matters when that spread is below {BARELY_MATTERS_POINTS} percentage points and below {:.0} % of the (q1, q2) spread (when the pair varies); (q1, q2) dominates when its spread exceeds those of EOS, h mode and wall scaling that vary. Fronts are ahead when, for every (q1, q2) pair, the mean front lead of its cases exceeds {} (the front's own threshold; the paper finds the fronts ahead \"for all studied cases\"). Finer resolution is worse when, over pairs of cases differing only in resolution, the finest scores above the coarsest. (1, 1) must score below the other pairs and lag the experiment by more than {} at the coarsest resolution. Pressures are of order 1e6 Pa when the largest particle |p| near walls or on the surface lies within {PRESSURE_ORDER_DECADES} decades of it. Fronts, the (1, 1) flow and the pressures are judged on the cases at the physical c0 = {PHYSICAL_C0} m/s only (the viscosity and the pressure fluctuations scale with c0). A reduced c0 collapses when more than half of the cases whose twin at the highest c0 finished failed. A row is reproduced when some reading reproduces it.",
         100.0 * BARELY_MATTERS_SHARE,
         cm(FRONT_MARGIN_M),
         cm(FRONT_MARGIN_M)
