@@ -114,6 +114,11 @@ pub struct Metrics {
     /// without a probe series or where no fluid reached the probe.
     #[serde(default)]
     pub pressure_noise_pa: Option<f64>,
+    /// Height above the undisturbed depth that marks the fronts
+    /// (`front_sim`, `front_exp`), m (absent in files written before it:
+    /// [`wetbed_reference::DEFAULT_FRONT_THRESHOLD`]).
+    #[serde(default)]
+    pub front_threshold: Option<f64>,
 }
 
 /// The version of the metric: raised whenever what post-processing

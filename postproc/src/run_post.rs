@@ -260,6 +260,12 @@ pub fn post_run(
         )));
     }
     check_time_tolerance(opts.time_tolerance)?;
+    if !(opts.front_threshold.is_finite() && opts.front_threshold > 0.0) {
+        return Err(PostError::Invalid(format!(
+            "the front threshold must be a height > 0 m, got {}",
+            opts.front_threshold
+        )));
+    }
     if opts.reference == crate::NO_REFERENCE {
         return Err(PostError::Invalid(
             "--reference none has no errors to compute: post_surfaces writes the surfaces alone"
@@ -349,6 +355,7 @@ pub fn post_run(
         surface_radius: Some(params.surface_radius),
         floor: Some(floor),
         pressure_noise_pa: crate::noise::probe_noise(&source.dir)?,
+        front_threshold: Some(opts.front_threshold),
     };
     if let Some(scan) = &metrics.shift_scan {
         output::write_shift_scan(&stage_dir.join("shift_scan.csv"), scan)?;

@@ -39,6 +39,11 @@ pub struct PostArgs {
     /// (0.007: the digitising scatter of the SPHERIC profiles; 0 for no band).
     #[arg(long, default_value_t = wetbed_postproc::DEFAULT_PROFILE_OFFSET, value_name = "M")]
     profile_offset: f64,
+    /// The fronts (front_sim, front_exp in metrics.json) are where the surface
+    /// stands this high above the undisturbed depth, m (0.01; a slowly
+    /// rising bed ahead of a viscous flow is better read at 0.02).
+    #[arg(long, default_value_t = wetbed_reference::DEFAULT_FRONT_THRESHOLD, value_name = "M")]
+    front_threshold: f64,
     /// Streamlines per reference time.
     #[arg(long, default_value_t = 35)]
     seeds: usize,
@@ -193,6 +198,7 @@ pub fn execute(args: PostArgs) -> anyhow::Result<()> {
     }
     let opts = PostOptions {
         profile_offset: args.profile_offset,
+        front_threshold: args.front_threshold,
         seeds: args.seeds,
         out: args.out.clone(),
         gauges: args.gauges.clone(),

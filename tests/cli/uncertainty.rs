@@ -78,4 +78,38 @@ fn the_d38_mean_error_is_unchanged_and_its_band_brackets_it() {
     assert_eq!(bad.status.code(), Some(2));
     let stderr = stderr(&bad);
     assert!(stderr.contains("profile offset"), "{stderr}");
+
+    // --front-threshold: recorded; a higher level finds each front at or
+    // behind the 1 cm one, and leaves the error alone; 0 is bad input.
+    assert_eq!(m["front_threshold"].as_f64(), Some(0.01));
+    let high = tmp.path().join("post-front");
+    wetbed()
+        .args(["post", "--front-threshold", "0.02", "--out"])
+        .args([&high, &run])
+        .run_ok();
+    let high = metrics(&high);
+    assert_eq!(high["front_threshold"].as_f64(), Some(0.02));
+    assert_eq!(high["mean_error"].as_f64(), Some(mean));
+    let fronts = |m: &serde_json::Value, key: &str| -> Vec<Option<f64>> {
+        let times = m["per_time"].as_array().unwrap();
+        times.iter().map(|t| t[key].as_f64()).collect()
+    };
+    for key in ["front_sim", "front_exp"] {
+        let pairs = fronts(&high, key).into_iter().zip(fronts(&m, key));
+        let mut moved = 0;
+        for (at_2cm, at_1cm) in pairs {
+            if let (Some(a), Some(b)) = (at_2cm, at_1cm) {
+                assert!(a <= b, "{key}: {a} at 2 cm is ahead of {b} at 1 cm");
+                moved += usize::from(a < b);
+            }
+        }
+        assert!(moved > 0, "{key}: no front moved back at 2 cm");
+    }
+    let bad = wetbed()
+        .args(["post", "--front-threshold", "0", "--out"])
+        .args([&tmp.path().join("bad-front"), &run])
+        .run();
+    assert_eq!(bad.status.code(), Some(2));
+    let stderr = crate::support::stderr(&bad);
+    assert!(stderr.contains("front threshold"), "{stderr}");
 }
