@@ -20,9 +20,24 @@ use crate::rates::{Pair, PairData};
 /// The density-diffusion term of one pair, added to drho_i/dt.
 /// Implementors are small `Copy` values so that the continuity pass is
 /// monomorphised per model ([`NoDiffusion`] compiles to nothing).
+///
+/// Every model here is `part_ij V_j` with `part_ij = -part_ji` bit for bit
+/// (it is a density difference times factors symmetric in i and j): the pair
+/// loop computes `part` once per pair and gives j its negation.
 pub trait DensityDiffusion: Copy + Send + Sync {
+    /// The antisymmetric part of pair (i, j), kg/m^5 (times V_j: the rate).
+    fn part(&self, me: &PairData, o: &PairData, pair: &Pair) -> f64;
+    /// The rate of pair (i, j) from its part and V_j = m_j / rho_j (m^2),
+    /// kg/(m^3 s).
+    #[inline(always)]
+    fn rate_of_part(&self, part: f64, vol_j: f64) -> f64 {
+        part * vol_j
+    }
     /// Contribution of pair (i, j) to drho_i/dt, kg/(m^3 s).
-    fn rate(&self, me: &PairData, o: &PairData, pair: &Pair) -> f64;
+    #[inline(always)]
+    fn rate(&self, me: &PairData, o: &PairData, pair: &Pair) -> f64 {
+        self.rate_of_part(self.part(me, o, pair), o.vol)
+    }
 }
 
 /// No density diffusion: Eq. (1) alone.
@@ -31,7 +46,11 @@ pub struct NoDiffusion;
 
 impl DensityDiffusion for NoDiffusion {
     #[inline(always)]
-    fn rate(&self, _me: &PairData, _o: &PairData, _pair: &Pair) -> f64 {
+    fn part(&self, _me: &PairData, _o: &PairData, _pair: &Pair) -> f64 {
+        0.0
+    }
+    #[inline(always)]
+    fn rate_of_part(&self, _part: f64, _vol_j: f64) -> f64 {
         0.0
     }
 }
@@ -49,13 +68,19 @@ pub struct Molteni {
 /// `f` = (dW/dr)/r in 1/m^4, `vol_j` = m_j/rho_j in m^2.
 #[inline(always)]
 pub fn molteni_rate(delta_c0: f64, h: f64, rho_i: f64, rho_j: f64, f: f64, vol_j: f64) -> f64 {
-    2.0 * delta_c0 * h * (rho_i - rho_j) * f * vol_j
+    molteni_part(delta_c0, h, rho_i, rho_j, f) * vol_j
+}
+
+/// [`molteni_rate`] without its V_j, kg/m^5: antisymmetric in i and j.
+#[inline(always)]
+fn molteni_part(delta_c0: f64, h: f64, rho_i: f64, rho_j: f64, f: f64) -> f64 {
+    2.0 * delta_c0 * h * (rho_i - rho_j) * f
 }
 
 impl DensityDiffusion for Molteni {
     #[inline(always)]
-    fn rate(&self, me: &PairData, o: &PairData, pair: &Pair) -> f64 {
-        molteni_rate(self.delta_c0, pair.h, me.rho, o.rho, pair.f, o.vol)
+    fn part(&self, me: &PairData, o: &PairData, pair: &Pair) -> f64 {
+        molteni_part(self.delta_c0, pair.h, me.rho, o.rho, pair.f)
     }
 }
 
@@ -101,14 +126,21 @@ pub fn fourtakas_rate(
     f: f64,
     vol_j: f64,
 ) -> f64 {
-    -2.0 * delta_c0 * h * ((rho_j - rho_i) - rho_h_ji) * f * vol_j
+    fourtakas_part(delta_c0, h, rho_i, rho_j, rho_h_ji, f) * vol_j
+}
+
+/// [`fourtakas_rate`] without its V_j, kg/m^5: antisymmetric in i and j
+/// (rho_h_ji changes sign with y_i - y_j).
+#[inline(always)]
+fn fourtakas_part(delta_c0: f64, h: f64, rho_i: f64, rho_j: f64, rho_h_ji: f64, f: f64) -> f64 {
+    -2.0 * delta_c0 * h * ((rho_j - rho_i) - rho_h_ji) * f
 }
 
 impl DensityDiffusion for Fourtakas {
     #[inline(always)]
-    fn rate(&self, me: &PairData, o: &PairData, pair: &Pair) -> f64 {
+    fn part(&self, me: &PairData, o: &PairData, pair: &Pair) -> f64 {
         let rho_h = hydrostatic_density_difference(self.hydrostatic_gradient, pair.dy);
-        fourtakas_rate(self.delta_c0, pair.h, me.rho, o.rho, rho_h, pair.f, o.vol)
+        fourtakas_part(self.delta_c0, pair.h, me.rho, o.rho, rho_h, pair.f)
     }
 }
 

@@ -123,6 +123,9 @@ pub const BLOCK: usize = 512;
 pub struct NeighbourList {
     start: Vec<u32>,
     j: Vec<u32>,
+    /// For slot (i, j): the slot of (j, i) in j's row (the list is
+    /// symmetric: its test is).
+    mate: Vec<u32>,
     x_ref: Vec<f64>,
     y_ref: Vec<f64>,
     h_ref: Vec<f64>,
@@ -140,6 +143,12 @@ impl NeighbourList {
     #[inline]
     pub fn offset(&self, i: usize) -> usize {
         self.start[i] as usize
+    }
+
+    /// The slot of pair (j, i) for the slot of pair (i, j).
+    #[inline]
+    pub fn mate(&self, slot: usize) -> usize {
+        self.mate[slot] as usize
     }
 
     /// Total candidate slots (the size of per-slot caches).
@@ -220,10 +229,40 @@ impl NeighbourList {
             }
             self.j.extend_from_slice(&js);
         }
+        self.find_mates();
         self.x_ref.clone_from(x);
         self.y_ref.clone_from(y);
         self.h_ref.clone_from(h);
         self.skin = skin;
+    }
+}
+
+impl NeighbourList {
+    /// Fills `mate`: each slot (i, j)'s position of i in j's row.
+    fn find_mates(&mut self) {
+        let n = self.start.len() - 1;
+        let blocks: Vec<Vec<u32>> = (0..n.div_ceil(BLOCK))
+            .into_par_iter()
+            .map(|b| {
+                let range = b * BLOCK..((b + 1) * BLOCK).min(n);
+                let mut mates =
+                    Vec::with_capacity(self.offset(range.end) - self.offset(range.start));
+                for i in range {
+                    for &j in self.candidates(i) {
+                        let row = self.candidates(j as usize);
+                        let at = row.iter().position(|&k| k as usize == i);
+                        // The test of `build` is symmetric in i and j bit for bit.
+                        let at = at.expect("neighbour list rows are symmetric");
+                        mates.push((self.offset(j as usize) + at) as u32);
+                    }
+                }
+                mates
+            })
+            .collect();
+        self.mate.clear();
+        for mates in blocks {
+            self.mate.extend_from_slice(&mates);
+        }
     }
 }
 

@@ -8,13 +8,21 @@
 //! Euler on that coupling and grows without strong viscosity (measured: the
 //! d = 38 mm case with q1 = 0.1 blew up at 0.027 s).
 //!
-//! Determinism: each particle gathers over the candidates of its
+//! Each pair is evaluated once: an interaction splits a pair's terms into a
+//! part both sides share ([`PairInteraction::shared`], computed from the
+//! lower index, stored in the pair's slot) and what each side adds with its
+//! own factors ([`PairInteraction::add`]). The shared parts are symmetric or
+//! antisymmetric in i and j bit for bit (products and sums of the same
+//! numbers, or their negations), so a sum gathered from them has the bits
+//! of the same sum evaluated from both sides.
+//!
+//! Determinism: each particle then gathers over the candidates of its
 //! [`NeighbourList`] row, in the list's fixed order (the cell walk order at
-//! the list's build, which depends only on the particle state). Every sum of
+//! the list's build, which depends only on the particle state), reading the
+//! shared part of a lower neighbour from its mate slot. Every sum of
 //! particle i is therefore formed in one fixed order, and writes go only to
-//! i's own slot: the results are bit-identical for any number of threads
-//! and any rayon work split. (The price: each pair is evaluated from both
-//! sides, i.e. twice.)
+//! i's own slots: the results are bit-identical for any number of threads
+//! and any rayon work split.
 
 use rayon::prelude::*;
 
@@ -100,14 +108,33 @@ pub struct Pair {
     pub f: f64,
 }
 
+/// The part of a pair's terms that both sides share (see the module doc),
+/// in the units of the interaction.
+pub type Shared = [f64; 2];
+
 /// What one pass of the pair loop adds up for each pair: the loop (cell
 /// walk, cut-off, kernel gradient) is written once in [`pair_sums`]; an
 /// interaction only says what a pair contributes.
 pub trait PairInteraction: Sync {
     /// The per-particle sums.
     type Sum: Default + Copy + Send;
-    /// Adds pair (i, j) to i's sum: `me` is i, `o` is j.
-    fn add(&self, me: &PairData, o: &PairData, pair: &Pair, sum: &mut Self::Sum);
+    /// The part of pair (i, j) that (j, i) shares, from i's side: `me` is
+    /// i, `o` is j. Computed once per pair.
+    fn shared(&self, me: &PairData, o: &PairData, pair: &Pair) -> Shared;
+    /// `shared` of (i, j) as (j, i) has it: its antisymmetric entries
+    /// negated (none by default).
+    #[inline(always)]
+    fn mirror(&self, shared: Shared) -> Shared {
+        shared
+    }
+    /// Adds pair (i, j) to i's sum from its shared part: `me` is i, `o` is j.
+    fn add(&self, me: &PairData, o: &PairData, pair: &Pair, shared: Shared, sum: &mut Self::Sum);
+    /// Adds pair (i, j) to i's sum evaluated from i's side alone (what the
+    /// pair loop's sums equal bit for bit).
+    #[inline(always)]
+    fn add_pair(&self, me: &PairData, o: &PairData, pair: &Pair, sum: &mut Self::Sum) {
+        self.add(me, o, pair, self.shared(me, o, pair), sum);
+    }
     /// True when particle `me` gets no sum from this interaction (its sum
     /// stays the default): decided once per particle, never per pair.
     #[inline(always)]
@@ -157,15 +184,29 @@ pub fn density_rate(rho: f64, sums: &DivergenceSums) -> f64 {
 
 impl<D: DensityDiffusion> PairInteraction for Continuity<D> {
     type Sum = DivergenceSums;
+    /// v_ij . grad_i W_ij (symmetric: both factors change sign) and the
+    /// diffusion's part (antisymmetric).
+    #[inline(always)]
+    fn shared(&self, me: &PairData, o: &PairData, pair: &Pair) -> Shared {
+        let diffusion = match me.fluid && o.fluid {
+            true => self.diffusion.part(me, o, pair),
+            false => 0.0,
+        };
+        [velocity_divergence_term(me, o, pair), diffusion]
+    }
+    #[inline(always)]
+    fn mirror(&self, [v_grad, diffusion]: Shared) -> Shared {
+        [v_grad, -diffusion]
+    }
     /// Wall-wall pairs are not in the neighbour list (they add nothing), so
     /// every pair here has a fluid particle.
     #[inline(always)]
-    fn add(&self, me: &PairData, o: &PairData, pair: &Pair, s: &mut DivergenceSums) {
-        let v_grad = velocity_divergence_term(me, o, pair);
+    fn add(&self, me: &PairData, o: &PairData, _: &Pair, shared: Shared, s: &mut DivergenceSums) {
+        let [v_grad, diffusion] = shared;
         s.vol_div += o.vol * v_grad;
         s.mass_div += o.m * v_grad;
         if me.fluid && o.fluid {
-            s.diffusion += self.diffusion.rate(me, o, pair);
+            s.diffusion += self.diffusion.rate_of_part(diffusion, o.vol);
         }
     }
 }
@@ -200,7 +241,21 @@ pub fn momentum_term(
     o: &PairData,
     pair: &Pair,
 ) -> f64 {
-    let Pair { dx, dy, r2, h, f } = *pair;
+    o.m * pressure_and_viscosity(viscosity, me, o, pair) * pair.f
+}
+
+/// (P_i + P_j)/(rho_i rho_j) + Pi_ij of Eq. (15), m^5/(kg s^2): the part of
+/// [`momentum_term`] that pairs (i, j) and (j, i) share bit for bit (the same
+/// products summed in the other order; v_ij . x_ij and the means are
+/// symmetric).
+#[inline(always)]
+pub fn pressure_and_viscosity(
+    viscosity: ViscosityCoefficients,
+    me: &PairData,
+    o: &PairData,
+    pair: &Pair,
+) -> f64 {
+    let Pair { dx, dy, r2, h, .. } = *pair;
     let vr = (me.vx - o.vx) * dx + (me.vy - o.vy) * dy;
     let pi = monaghan_viscosity(
         viscosity,
@@ -211,7 +266,7 @@ pub fn momentum_term(
         0.5 * (me.rho + o.rho),
     );
     let pressure = me.pressure_own_1 * o.pressure_mate_1 + me.pressure_own_2 * o.pressure_mate_2;
-    o.m * (pressure + pi) * f
+    pressure + pi
 }
 
 /// Eq. (15), the momentum equation: dv_i/dt = -sum_j m_j ((P_i +
@@ -227,8 +282,13 @@ pub fn acceleration(sums: &ForceSums, wall: [f64; 2]) -> [f64; 2] {
 impl PairInteraction for Momentum {
     type Sum = ForceSums;
     #[inline(always)]
-    fn add(&self, me: &PairData, o: &PairData, pair: &Pair, s: &mut ForceSums) {
-        let coef = momentum_term(self.viscosity, me, o, pair);
+    fn shared(&self, me: &PairData, o: &PairData, pair: &Pair) -> Shared {
+        [pressure_and_viscosity(self.viscosity, me, o, pair), 0.0]
+    }
+    #[inline(always)]
+    fn add(&self, _: &PairData, o: &PairData, pair: &Pair, shared: Shared, s: &mut ForceSums) {
+        // momentum_term from the shared part, in the same order of operations.
+        let coef = o.m * shared[0] * pair.f;
         s.ax -= coef * pair.dx;
         s.ay -= coef * pair.dy;
         s.pairs += 1;
@@ -240,23 +300,21 @@ impl PairInteraction for Momentum {
     }
 }
 
-/// The pairs within the support found by the last evaluating pass, with
-/// their kernel factors, at the positions and smoothing lengths of that
-/// pass, so that later passes over the same state replay them instead of
-/// walking every candidate and evaluating the kernel again (same pairs, same
-/// order, same factors: the sums are bit-identical to an evaluation).
-///
-/// Particle i's pairs sit in the first `count[i]` slots of its candidate
-/// range of the [`NeighbourList`] (a particle has at most as many pairs as
-/// candidates), so blocks of particles fill disjoint slices in parallel.
+/// Per candidate slot of the [`NeighbourList`], for the slots (i, j) with
+/// i < j (each pair once): whether the pair was within the support at the
+/// last evaluating pass, its kernel factor, and the shared part of the
+/// current pass. Later passes over the same positions and smoothing lengths
+/// replay the pairs and their factors instead of testing every candidate
+/// and evaluating the kernel again (same pairs, same factors: the sums are
+/// bit-identical to an evaluation).
 #[derive(Debug, Clone, Default)]
 pub struct PairCache {
-    /// Neighbour j of each recorded pair.
-    j: Vec<u32>,
-    /// grad_i W_ij / x_ij of each recorded pair, 1/m^4.
+    /// True when the slot's pair is within the support.
+    inside: Vec<bool>,
+    /// grad_i W_ij / x_ij of the slot's pair, 1/m^4.
     f: Vec<f64>,
-    /// Pairs recorded per particle.
-    count: Vec<u32>,
+    /// The slot pair's [`PairInteraction::shared`] of the current pass.
+    shared: Vec<Shared>,
     valid: bool,
 }
 
@@ -273,9 +331,11 @@ impl PairCache {
 
 /// Runs one pass of the pair loop over all particles (in parallel on the
 /// current rayon pool, in blocks of [`BLOCK`] particles) and writes each
-/// particle's sum into `out`. With a valid `cache` the pairs and their
-/// kernel factors are replayed from it; otherwise the candidates are walked,
-/// and the pairs within the support recorded.
+/// particle's sum into `out`. First every pair's shared part is computed
+/// once, from its lower index; with a valid `cache` the pairs and their
+/// kernel factors are replayed from it, otherwise the candidates are tested
+/// and the pairs within the support recorded. Then each particle gathers
+/// its sum over its candidates in list order.
 pub fn pair_sums<K: Kernel, I: PairInteraction>(
     kernel: &K,
     list: &NeighbourList,
@@ -285,122 +345,150 @@ pub fn pair_sums<K: Kernel, I: PairInteraction>(
     cache: &mut PairCache,
 ) {
     let replay = cache.valid;
-    cache.j.resize(list.slots(), 0);
+    cache.inside.resize(list.slots(), false);
     cache.f.resize(list.slots(), 0.0);
-    cache.count.resize(data.len(), 0);
-    let blocks = slot_blocks(list, &mut cache.j, &mut cache.f, data.len());
-    out.par_chunks_mut(BLOCK)
-        .zip(cache.count.par_chunks_mut(BLOCK))
-        .zip(blocks)
+    cache.shared.resize(list.slots(), [0.0; 2]);
+    let n = data.len();
+    let inside = split_at_blocks(list, &mut cache.inside, n);
+    let f = split_at_blocks(list, &mut cache.f, n);
+    let shared = split_at_blocks(list, &mut cache.shared, n);
+    inside
+        .into_par_iter()
+        .zip(f)
+        .zip(shared)
         .enumerate()
-        .for_each(|(b, ((sums, counts), (js, fs)))| {
-            let first = b * BLOCK;
-            let base = list.offset(first);
-            for (k, (s, count)) in sums.iter_mut().zip(counts).enumerate() {
-                let i = first + k;
-                let slots = list.offset(i) - base..list.offset(i + 1) - base;
-                let (js, fs) = (&mut js[slots.clone()], &mut fs[slots]);
-                if replay {
-                    let n = *count as usize;
-                    *s = replay_pairs(data, interaction, i, &js[..n], &fs[..n]);
-                } else {
-                    let (sum, n) =
-                        evaluate_pairs(kernel, data, interaction, i, list.candidates(i), js, fs);
-                    (*s, *count) = (sum, n as u32);
-                }
+        .for_each(|(b, ((inside, f), shared))| {
+            let particles = b * BLOCK..((b + 1) * BLOCK).min(n);
+            let mut slots = SlotBlock {
+                base: list.offset(particles.start),
+                inside,
+                f,
+                shared,
+            };
+            for i in particles {
+                share_pairs(kernel, list, data, interaction, i, replay, &mut slots);
             }
         });
     cache.valid = true;
+    let cache = &*cache;
+    out.par_chunks_mut(BLOCK).enumerate().for_each(|(b, sums)| {
+        for (k, s) in sums.iter_mut().enumerate() {
+            *s = gather(list, data, interaction, cache, b * BLOCK + k);
+        }
+    });
 }
 
-/// The per-slot arrays split at block boundaries: block b holds the slots of
-/// particles b BLOCK .. (b + 1) BLOCK.
-fn slot_blocks<'a>(
+/// One block's slots of the [`PairCache`]: those of its particles, from
+/// slot `base` on.
+struct SlotBlock<'a> {
+    base: usize,
+    inside: &'a mut [bool],
+    f: &'a mut [f64],
+    shared: &'a mut [Shared],
+}
+
+/// `slots` split at block boundaries: block b holds the slots of particles
+/// b BLOCK .. (b + 1) BLOCK.
+fn split_at_blocks<'a, T>(
     list: &NeighbourList,
-    mut js: &'a mut [u32],
-    mut fs: &'a mut [f64],
+    mut slots: &'a mut [T],
     n: usize,
-) -> Vec<(&'a mut [u32], &'a mut [f64])> {
+) -> Vec<&'a mut [T]> {
     let mut blocks = Vec::with_capacity(n.div_ceil(BLOCK));
     let mut done = 0;
     for b in 0..n.div_ceil(BLOCK) {
         let end = list.offset(((b + 1) * BLOCK).min(n));
-        let (j_head, j_tail) = std::mem::take(&mut js).split_at_mut(end - done);
-        let (f_head, f_tail) = std::mem::take(&mut fs).split_at_mut(end - done);
-        blocks.push((j_head, f_head));
-        (js, fs) = (j_tail, f_tail);
+        let (head, tail) = std::mem::take(&mut slots).split_at_mut(end - done);
+        blocks.push(head);
+        slots = tail;
         done = end;
     }
     blocks
 }
 
-/// The sum of particle i over its candidates `candidates`: the body of the
-/// pair loop. Evaluates the kernel factor of each candidate within the
-/// support, records the pair in the first slots of `js` and `fs` and
-/// returns the sum and the number of pairs recorded.
-#[inline]
-fn evaluate_pairs<K: Kernel, I: PairInteraction>(
-    kernel: &K,
-    data: &[PairData],
-    interaction: &I,
-    i: usize,
-    candidates: &[u32],
-    js: &mut [u32],
-    fs: &mut [f64],
-) -> (I::Sum, usize) {
-    let me = &data[i];
-    let support = kernel.support_factor();
-    let adds = !interaction.skips(me);
-    let mut s = I::Sum::default();
-    let mut n = 0;
-    for &j in candidates {
-        let o = &data[j as usize];
-        let dx = me.x - o.x;
-        let dy = me.y - o.y;
-        let r2 = dx * dx + dy * dy;
-        let h = 0.5 * (me.h + o.h);
-        let reach = support * h;
-        if r2 >= reach * reach {
-            continue;
-        }
-        // hbar = h_i exactly when h_j = h_i: the division is done once.
-        let inv_h = if o.h == me.h { me.inv_h } else { 1.0 / h };
-        let f = kernel.gradient_factor_of_inverse(r2.sqrt(), inv_h);
-        (js[n], fs[n]) = (j, f);
-        n += 1;
-        if adds {
-            interaction.add(me, o, &Pair { dx, dy, r2, h, f }, &mut s);
-        }
+/// The geometry of pair (i, j) from i's side, with kernel factor `f`.
+#[inline(always)]
+fn pair_of(me: &PairData, o: &PairData, f: f64) -> Pair {
+    let dx = me.x - o.x;
+    let dy = me.y - o.y;
+    Pair {
+        dx,
+        dy,
+        r2: dx * dx + dy * dy,
+        h: 0.5 * (me.h + o.h),
+        f,
     }
-    (s, n)
 }
 
-/// The sum of particle i over its recorded pairs.
+/// The shared parts of particle i's pairs with its higher candidates j > i
+/// (the lower ones are j's to compute): the body of the first half of the
+/// pair loop. Evaluating (`replay` false), it tests each candidate against
+/// the support and records the pair and its kernel factor.
 #[inline]
-fn replay_pairs<I: PairInteraction>(
+fn share_pairs<K: Kernel, I: PairInteraction>(
+    kernel: &K,
+    list: &NeighbourList,
     data: &[PairData],
     interaction: &I,
     i: usize,
-    js: &[u32],
-    fs: &[f64],
+    replay: bool,
+    slots: &mut SlotBlock,
+) {
+    let me = &data[i];
+    let support = kernel.support_factor();
+    let first = list.offset(i) - slots.base;
+    for (k, &j) in list.candidates(i).iter().enumerate() {
+        if (j as usize) < i {
+            continue;
+        }
+        let slot = first + k;
+        let o = &data[j as usize];
+        let mut pair = pair_of(me, o, slots.f[slot]);
+        if !replay {
+            let reach = support * pair.h;
+            slots.inside[slot] = pair.r2 < reach * reach;
+            if slots.inside[slot] {
+                // hbar = h_i exactly when h_j = h_i: the division is done once.
+                let inv_h = if o.h == me.h { me.inv_h } else { 1.0 / pair.h };
+                pair.f = kernel.gradient_factor_of_inverse(pair.r2.sqrt(), inv_h);
+                slots.f[slot] = pair.f;
+            }
+        }
+        if slots.inside[slot] {
+            slots.shared[slot] = interaction.shared(me, o, &pair);
+        }
+    }
+}
+
+/// The sum of particle i over its pairs, in candidate order: the second
+/// half of the pair loop. A lower neighbour's pair is read from the mate
+/// slot, where that neighbour recorded it.
+#[inline]
+fn gather<I: PairInteraction>(
+    list: &NeighbourList,
+    data: &[PairData],
+    interaction: &I,
+    cache: &PairCache,
+    i: usize,
 ) -> I::Sum {
     let me = &data[i];
     let mut s = I::Sum::default();
     if interaction.skips(me) {
         return s;
     }
-    for (&j, &f) in js.iter().zip(fs) {
-        let o = &data[j as usize];
-        let dx = me.x - o.x;
-        let dy = me.y - o.y;
-        let pair = Pair {
-            dx,
-            dy,
-            r2: dx * dx + dy * dy,
-            h: 0.5 * (me.h + o.h),
-            f,
+    let first = list.offset(i);
+    for (k, &j) in list.candidates(i).iter().enumerate() {
+        let (j, own) = (j as usize, first + k);
+        let slot = if j > i { own } else { list.mate(own) };
+        if !cache.inside[slot] {
+            continue;
+        }
+        let o = &data[j];
+        let shared = match j > i {
+            true => cache.shared[slot],
+            false => interaction.mirror(cache.shared[slot]),
         };
-        interaction.add(me, o, &pair, &mut s);
+        interaction.add(me, o, &pair_of(me, o, cache.f[slot]), shared, &mut s);
     }
     s
 }
@@ -472,7 +560,7 @@ mod tests {
             "{v_grad}"
         );
         let mut sums = DivergenceSums::default();
-        Continuity::<NoDiffusion>::default().add(&me, &o, &pair, &mut sums);
+        Continuity::<NoDiffusion>::default().add_pair(&me, &o, &pair, &mut sums);
         assert!((sums.vol_div / 24.670_595_097_330_004 - 1.0).abs() < 1e-14);
         // m_j (v_ij . grad W) = 0.1 (246,705.95) = 24,670.595 kg/(m^2 s).
         assert!((sums.mass_div / 24_670.595_097_330_006 - 1.0).abs() < 1e-14);
@@ -504,7 +592,7 @@ mod tests {
         };
         for (linear, want) in [(0.0, 49.341_190_194_660_015), (0.1, 78.525_648_117_369_02)] {
             let mut sums = ForceSums::default();
-            momentum(linear).add(&me, &o, &pair, &mut sums);
+            momentum(linear).add_pair(&me, &o, &pair, &mut sums);
             let [ax, ay] = acceleration(&sums, [0.0, 0.0]);
             assert!((ax / want - 1.0).abs() < 1e-14, "q1 = {linear}: {ax}");
             assert_eq!(ay, -GRAVITY);
@@ -520,8 +608,36 @@ mod tests {
         assert_eq!(acceleration(&sums, [0.5, 20.0]), [1.5, 22.0 - GRAVITY]);
     }
 
+    /// Particle i's sum evaluated from its own side over every candidate
+    /// within the support: what each pair computed once must give bit for bit.
+    fn from_both_sides<I: PairInteraction>(
+        list: &NeighbourList,
+        data: &[PairData],
+        interaction: &I,
+    ) -> Vec<I::Sum> {
+        (0..data.len())
+            .map(|i| {
+                let me = &data[i];
+                let mut s = I::Sum::default();
+                for &j in list.candidates(i).iter().filter(|_| !interaction.skips(me)) {
+                    let o = &data[j as usize];
+                    let mut pair = pair_of(me, o, 0.0);
+                    if pair.r2 >= (2.0 * pair.h).powi(2) {
+                        continue;
+                    }
+                    let inv_h = if o.h == me.h { me.inv_h } else { 1.0 / pair.h };
+                    pair.f = CubicSpline.gradient_factor_of_inverse(pair.r2.sqrt(), inv_h);
+                    interaction.add_pair(me, o, &pair, &mut s);
+                }
+                s
+            })
+            .collect()
+    }
+
     /// Replaying the recorded pairs gives the bits of an evaluation for both
-    /// interactions, on a jittered lattice with wall particles below it.
+    /// interactions, on a jittered lattice with wall particles below it; and
+    /// either gives the bits of every pair evaluated from both sides (the
+    /// shared parts, the mirrored diffusion included, lose nothing).
     #[test]
     fn a_replay_gives_the_bits_of_an_evaluation() {
         let mut p = Particles::default();
@@ -613,5 +729,24 @@ mod tests {
         );
         assert_eq!(from_replay, from_evaluation);
         assert!(evaluated.iter().any(|s| s.pairs > 10));
+        assert_eq!(evaluated, from_both_sides(&list, &data, &momentum));
+        assert_eq!(from_evaluation, from_both_sides(&list, &data, &continuity));
+        let diffusive = Continuity {
+            diffusion: crate::diffusion::Fourtakas {
+                delta_c0: 1.2,
+                hydrostatic_gradient: 0.68,
+            },
+        };
+        let mut with_diffusion = vec![DivergenceSums::default(); n];
+        pair_sums(
+            &CubicSpline,
+            &list,
+            &data,
+            &diffusive,
+            &mut with_diffusion,
+            &mut cache,
+        );
+        assert_eq!(with_diffusion, from_both_sides(&list, &data, &diffusive));
+        assert!(with_diffusion.iter().any(|s| s.diffusion != 0.0));
     }
 }

@@ -5,7 +5,7 @@
 //! (Colagrossi and Landrini 2003; Panizzo 2004; Gomez-Gesteira et al.).
 
 use crate::kernel::Kernel;
-use crate::rates::{Pair, PairData, PairInteraction};
+use crate::rates::{Pair, PairData, PairInteraction, Shared};
 
 /// The two kernel sums of the Shepard filter, over the neighbours j != i.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
@@ -26,9 +26,13 @@ pub struct Shepard<K> {
 
 impl<K: Kernel> PairInteraction for Shepard<K> {
     type Sum = ShepardSums;
+    /// W_ij (symmetric).
     #[inline(always)]
-    fn add(&self, _me: &PairData, o: &PairData, pair: &Pair, s: &mut ShepardSums) {
-        let w = self.kernel.value(pair.r2.sqrt(), pair.h);
+    fn shared(&self, _me: &PairData, _o: &PairData, pair: &Pair) -> Shared {
+        [self.kernel.value(pair.r2.sqrt(), pair.h), 0.0]
+    }
+    #[inline(always)]
+    fn add(&self, _: &PairData, o: &PairData, _: &Pair, [w, _]: Shared, s: &mut ShepardSums) {
         s.mass_w += o.m * w;
         s.vol_w += o.vol * w;
     }
@@ -86,7 +90,7 @@ mod tests {
                 continue;
             }
             let f = kernel.gradient_factor(r2.sqrt(), H);
-            shepard.add(
+            shepard.add_pair(
                 &me,
                 o,
                 &Pair {
