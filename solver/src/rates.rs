@@ -300,13 +300,19 @@ impl PairInteraction for Momentum {
     }
 }
 
+/// The pairs of the last evaluating pass, kept for the later passes over
+/// the same positions and smoothing lengths, which replay the pairs and
+/// their kernel factors instead of testing every candidate and evaluating
+/// the kernel again (same pairs, same factors: the sums are bit-identical to
+/// an evaluation).
+///
 /// Per candidate slot of the [`NeighbourList`], for the slots (i, j) with
-/// i < j (each pair once): whether the pair was within the support at the
-/// last evaluating pass, its kernel factor, and the shared part of the
-/// current pass. Later passes over the same positions and smoothing lengths
-/// replay the pairs and their factors instead of testing every candidate
-/// and evaluating the kernel again (same pairs, same factors: the sums are
-/// bit-identical to an evaluation).
+/// i < j (each pair once): whether the pair is within the support, its
+/// kernel factor and the shared part of the current pass. Per particle i,
+/// in the first `count[i]` slots of its candidate range (a particle has at
+/// most as many pairs as candidates): its pairs in candidate order, as the
+/// neighbour j and the slot that holds the pair (i's own for j > i, the
+/// mate slot in j's row for j < i).
 #[derive(Debug, Clone, Default)]
 pub struct PairCache {
     /// True when the slot's pair is within the support.
@@ -315,6 +321,12 @@ pub struct PairCache {
     f: Vec<f64>,
     /// The slot pair's [`PairInteraction::shared`] of the current pass.
     shared: Vec<Shared>,
+    /// Neighbour j of each of i's pairs.
+    pair_j: Vec<u32>,
+    /// The slot holding each of i's pairs.
+    pair_slot: Vec<u32>,
+    /// Pairs per particle.
+    count: Vec<u32>,
     valid: bool,
 }
 
@@ -332,10 +344,10 @@ impl PairCache {
 /// Runs one pass of the pair loop over all particles (in parallel on the
 /// current rayon pool, in blocks of [`BLOCK`] particles) and writes each
 /// particle's sum into `out`. First every pair's shared part is computed
-/// once, from its lower index; with a valid `cache` the pairs and their
-/// kernel factors are replayed from it, otherwise the candidates are tested
-/// and the pairs within the support recorded. Then each particle gathers
-/// its sum over its candidates in list order.
+/// once, from its lower index; then each particle gathers its sum over its
+/// pairs in candidate order. With a valid `cache` the pairs and their kernel
+/// factors are replayed from it; otherwise the candidates are tested and the
+/// pairs within the support recorded.
 pub fn pair_sums<K: Kernel, I: PairInteraction>(
     kernel: &K,
     list: &NeighbourList,
@@ -345,46 +357,83 @@ pub fn pair_sums<K: Kernel, I: PairInteraction>(
     cache: &mut PairCache,
 ) {
     let replay = cache.valid;
-    cache.inside.resize(list.slots(), false);
-    cache.f.resize(list.slots(), 0.0);
-    cache.shared.resize(list.slots(), [0.0; 2]);
     let n = data.len();
-    let inside = split_at_blocks(list, &mut cache.inside, n);
-    let f = split_at_blocks(list, &mut cache.f, n);
-    let shared = split_at_blocks(list, &mut cache.shared, n);
-    inside
+    let slots = list.slots();
+    cache.inside.resize(slots, false);
+    cache.f.resize(slots, 0.0);
+    cache.shared.resize(slots, [0.0; 2]);
+    cache.pair_j.resize(slots, 0);
+    cache.pair_slot.resize(slots, 0);
+    cache.count.resize(n, 0);
+    let PairCache {
+        inside,
+        f,
+        shared,
+        pair_j,
+        pair_slot,
+        count,
+        valid,
+    } = cache;
+    // Each pair's shared part, from its lower index.
+    split_at_blocks(list, inside, n)
         .into_par_iter()
-        .zip(f)
-        .zip(shared)
+        .zip(split_at_blocks(list, f, n))
+        .zip(split_at_blocks(list, shared, n))
         .enumerate()
         .for_each(|(b, ((inside, f), shared))| {
-            let particles = b * BLOCK..((b + 1) * BLOCK).min(n);
-            let mut slots = SlotBlock {
-                base: list.offset(particles.start),
-                inside,
-                f,
-                shared,
-            };
-            for i in particles {
-                share_pairs(kernel, list, data, interaction, i, replay, &mut slots);
+            let base = list.offset(b * BLOCK);
+            for i in b * BLOCK..((b + 1) * BLOCK).min(n) {
+                let own = list.offset(i) - base..list.offset(i + 1) - base;
+                let (inside, f, shared) = (
+                    &mut inside[own.clone()],
+                    &mut f[own.clone()],
+                    &mut shared[own],
+                );
+                match replay {
+                    true => {
+                        let pairs = recorded(list, pair_j, pair_slot, count, i);
+                        replay_shared(data, interaction, i, list.offset(i), pairs, f, shared);
+                    }
+                    false => evaluate_shared(
+                        kernel,
+                        data,
+                        interaction,
+                        i,
+                        list.candidates(i),
+                        inside,
+                        f,
+                        shared,
+                    ),
+                }
             }
         });
-    cache.valid = true;
-    let cache = &*cache;
+    // Each particle's sum over its pairs (recorded first when evaluating).
+    let (inside, f, shared) = (&inside[..], &f[..], &shared[..]);
+    if !replay {
+        split_at_blocks(list, pair_j, n)
+            .into_par_iter()
+            .zip(split_at_blocks(list, pair_slot, n))
+            .zip(count.par_chunks_mut(BLOCK))
+            .enumerate()
+            .for_each(|(b, ((js, slots), counts))| {
+                let base = list.offset(b * BLOCK);
+                for (k, count) in counts.iter_mut().enumerate() {
+                    let i = b * BLOCK + k;
+                    let own = list.offset(i) - base..list.offset(i + 1) - base;
+                    let (js, slots) = (&mut js[own.clone()], &mut slots[own]);
+                    *count = record_pairs(list, inside, i, js, slots);
+                }
+            });
+    }
+    let (pair_j, pair_slot, count) = (&pair_j[..], &pair_slot[..], &count[..]);
     out.par_chunks_mut(BLOCK).enumerate().for_each(|(b, sums)| {
         for (k, s) in sums.iter_mut().enumerate() {
-            *s = gather(list, data, interaction, cache, b * BLOCK + k);
+            let i = b * BLOCK + k;
+            let pairs = recorded(list, pair_j, pair_slot, count, i);
+            *s = gather(data, interaction, i, pairs, f, shared);
         }
     });
-}
-
-/// One block's slots of the [`PairCache`]: those of its particles, from
-/// slot `base` on.
-struct SlotBlock<'a> {
-    base: usize,
-    inside: &'a mut [bool],
-    f: &'a mut [f64],
-    shared: &'a mut [Shared],
+    *valid = true;
 }
 
 /// `slots` split at block boundaries: block b holds the slots of particles
@@ -406,6 +455,22 @@ fn split_at_blocks<'a, T>(
     blocks
 }
 
+/// Particle i's recorded pairs: (neighbour j, slot holding the pair).
+#[inline(always)]
+fn recorded<'a>(
+    list: &NeighbourList,
+    pair_j: &'a [u32],
+    pair_slot: &'a [u32],
+    count: &[u32],
+    i: usize,
+) -> impl Iterator<Item = (usize, usize)> + 'a {
+    let at = list.offset(i)..list.offset(i) + count[i] as usize;
+    pair_j[at.clone()]
+        .iter()
+        .zip(&pair_slot[at])
+        .map(|(&j, &slot)| (j as usize, slot as usize))
+}
+
 /// The geometry of pair (i, j) from i's side, with kernel factor `f`.
 #[inline(always)]
 fn pair_of(me: &PairData, o: &PairData, f: f64) -> Pair {
@@ -420,75 +485,111 @@ fn pair_of(me: &PairData, o: &PairData, f: f64) -> Pair {
     }
 }
 
-/// The shared parts of particle i's pairs with its higher candidates j > i
-/// (the lower ones are j's to compute): the body of the first half of the
-/// pair loop. Evaluating (`replay` false), it tests each candidate against
-/// the support and records the pair and its kernel factor.
+/// Tests particle i's higher candidates j > i against the support (the
+/// lower ones are j's to test) and, for those within, records the kernel
+/// factor and the shared part. The slices are i's candidate range.
+#[allow(clippy::too_many_arguments)]
 #[inline]
-fn share_pairs<K: Kernel, I: PairInteraction>(
+fn evaluate_shared<K: Kernel, I: PairInteraction>(
     kernel: &K,
-    list: &NeighbourList,
     data: &[PairData],
     interaction: &I,
     i: usize,
-    replay: bool,
-    slots: &mut SlotBlock,
+    candidates: &[u32],
+    inside: &mut [bool],
+    f: &mut [f64],
+    shared: &mut [Shared],
 ) {
     let me = &data[i];
     let support = kernel.support_factor();
-    let first = list.offset(i) - slots.base;
-    for (k, &j) in list.candidates(i).iter().enumerate() {
+    let slots = inside.iter_mut().zip(f).zip(shared);
+    for (&j, ((inside, f), shared)) in candidates.iter().zip(slots) {
         if (j as usize) < i {
             continue;
         }
-        let slot = first + k;
         let o = &data[j as usize];
-        let mut pair = pair_of(me, o, slots.f[slot]);
-        if !replay {
-            let reach = support * pair.h;
-            slots.inside[slot] = pair.r2 < reach * reach;
-            if slots.inside[slot] {
-                // hbar = h_i exactly when h_j = h_i: the division is done once.
-                let inv_h = if o.h == me.h { me.inv_h } else { 1.0 / pair.h };
-                pair.f = kernel.gradient_factor_of_inverse(pair.r2.sqrt(), inv_h);
-                slots.f[slot] = pair.f;
-            }
-        }
-        if slots.inside[slot] {
-            slots.shared[slot] = interaction.shared(me, o, &pair);
+        let mut pair = pair_of(me, o, 0.0);
+        let reach = support * pair.h;
+        *inside = pair.r2 < reach * reach;
+        if *inside {
+            // hbar = h_i exactly when h_j = h_i: the division is done once.
+            let inv_h = if o.h == me.h { me.inv_h } else { 1.0 / pair.h };
+            pair.f = kernel.gradient_factor_of_inverse(pair.r2.sqrt(), inv_h);
+            *f = pair.f;
+            *shared = interaction.shared(me, o, &pair);
         }
     }
 }
 
-/// The sum of particle i over its pairs, in candidate order: the second
-/// half of the pair loop. A lower neighbour's pair is read from the mate
-/// slot, where that neighbour recorded it.
+/// The shared parts of particle i's recorded pairs with j > i; `f` and
+/// `shared` are i's candidate range, which starts at slot `first`.
 #[inline]
-fn gather<I: PairInteraction>(
-    list: &NeighbourList,
+fn replay_shared<I: PairInteraction>(
     data: &[PairData],
     interaction: &I,
-    cache: &PairCache,
     i: usize,
+    first: usize,
+    pairs: impl Iterator<Item = (usize, usize)>,
+    f: &[f64],
+    shared: &mut [Shared],
+) {
+    let me = &data[i];
+    for (j, slot) in pairs.filter(|&(j, _)| j > i) {
+        let (o, k) = (&data[j], slot - first);
+        shared[k] = interaction.shared(me, o, &pair_of(me, o, f[k]));
+    }
+}
+
+/// Records particle i's pairs within the support, in candidate order, in
+/// the first slots of `js` and `slots` (i's candidate range); returns how
+/// many.
+#[inline]
+fn record_pairs(
+    list: &NeighbourList,
+    inside: &[bool],
+    i: usize,
+    js: &mut [u32],
+    slots: &mut [u32],
+) -> u32 {
+    let first = list.offset(i);
+    let mut n = 0;
+    for (k, &j) in list.candidates(i).iter().enumerate() {
+        let slot = if j as usize > i {
+            first + k
+        } else {
+            list.mate(first + k)
+        };
+        if inside[slot] {
+            (js[n], slots[n]) = (j, slot as u32);
+            n += 1;
+        }
+    }
+    n as u32
+}
+
+/// The sum of particle i over its pairs, in candidate order, each from its
+/// slot's shared part (mirrored for a lower neighbour, whose slot it is).
+#[inline]
+fn gather<I: PairInteraction>(
+    data: &[PairData],
+    interaction: &I,
+    i: usize,
+    pairs: impl Iterator<Item = (usize, usize)>,
+    f: &[f64],
+    shared: &[Shared],
 ) -> I::Sum {
     let me = &data[i];
     let mut s = I::Sum::default();
     if interaction.skips(me) {
         return s;
     }
-    let first = list.offset(i);
-    for (k, &j) in list.candidates(i).iter().enumerate() {
-        let (j, own) = (j as usize, first + k);
-        let slot = if j > i { own } else { list.mate(own) };
-        if !cache.inside[slot] {
-            continue;
-        }
+    for (j, slot) in pairs {
         let o = &data[j];
-        let shared = match j > i {
-            true => cache.shared[slot],
-            false => interaction.mirror(cache.shared[slot]),
+        let part = match j > i {
+            true => shared[slot],
+            false => interaction.mirror(shared[slot]),
         };
-        interaction.add(me, o, &pair_of(me, o, cache.f[slot]), shared, &mut s);
+        interaction.add(me, o, &pair_of(me, o, f[slot]), part, &mut s);
     }
     s
 }
