@@ -16,6 +16,7 @@ mod import;
 mod kill;
 mod open_questions;
 mod post;
+mod readings;
 mod reference;
 mod report_escaping;
 mod run;
