@@ -126,6 +126,8 @@ pub struct NeighbourList {
     /// For slot (i, j): the slot of (j, i) in j's row (the list is
     /// symmetric: its test is).
     mate: Vec<u32>,
+    /// Builds so far: a cache of per-slot data is valid for one build.
+    generation: u64,
     x_ref: Vec<f64>,
     y_ref: Vec<f64>,
     h_ref: Vec<f64>,
@@ -234,6 +236,12 @@ impl NeighbourList {
         self.y_ref.clone_from(y);
         self.h_ref.clone_from(h);
         self.skin = skin;
+        self.generation += 1;
+    }
+
+    /// Which build the list is (it changes with every build).
+    pub fn generation(&self) -> u64 {
+        self.generation
     }
 }
 

@@ -24,6 +24,8 @@
 //! i's own slots: the results are bit-identical for any number of threads
 //! and any rayon work split.
 
+use std::sync::atomic::{AtomicBool, Ordering};
+
 use rayon::prelude::*;
 
 use crate::constants::GRAVITY;
@@ -313,7 +315,7 @@ impl PairInteraction for Momentum {
 /// most as many pairs as candidates): its pairs in candidate order, as the
 /// neighbour j and the slot that holds the pair (i's own for j > i, the
 /// mate slot in j's row for j < i).
-#[derive(Debug, Clone, Default)]
+#[derive(Debug, Default)]
 pub struct PairCache {
     /// True when the slot's pair is within the support.
     inside: Vec<bool>,
@@ -327,7 +329,30 @@ pub struct PairCache {
     pair_slot: Vec<u32>,
     /// Pairs per particle.
     count: Vec<u32>,
+    /// The list build the pairs were recorded for.
+    recorded_for: Option<u64>,
+    /// Particles whose pairs changed at this evaluation (a pair entered or
+    /// left the support): only they are recorded again.
+    changed: Vec<AtomicBool>,
     valid: bool,
+}
+
+impl Clone for PairCache {
+    /// The same pairs; the copy records all of them again at its next
+    /// evaluation (the same records: a recording depends on the state only).
+    fn clone(&self) -> Self {
+        PairCache {
+            inside: self.inside.clone(),
+            f: self.f.clone(),
+            shared: self.shared.clone(),
+            pair_j: self.pair_j.clone(),
+            pair_slot: self.pair_slot.clone(),
+            count: self.count.clone(),
+            recorded_for: None,
+            changed: Vec::new(),
+            valid: self.valid,
+        }
+    }
 }
 
 impl PairCache {
@@ -365,6 +390,9 @@ pub fn pair_sums<K: Kernel, I: PairInteraction>(
     cache.pair_j.resize(slots, 0);
     cache.pair_slot.resize(slots, 0);
     cache.count.resize(n, 0);
+    cache.changed.resize_with(n, AtomicBool::default);
+    let all_new = cache.recorded_for != Some(list.generation());
+    cache.recorded_for = Some(list.generation());
     let PairCache {
         inside,
         f,
@@ -372,8 +400,11 @@ pub fn pair_sums<K: Kernel, I: PairInteraction>(
         pair_j,
         pair_slot,
         count,
+        changed,
         valid,
+        ..
     } = cache;
+    let changed = &changed[..];
     // Each pair's shared part, from its lower index.
     split_at_blocks(list, inside, n)
         .into_par_iter()
@@ -394,16 +425,11 @@ pub fn pair_sums<K: Kernel, I: PairInteraction>(
                         let pairs = recorded(list, pair_j, pair_slot, count, i);
                         replay_shared(data, interaction, i, list.offset(i), pairs, f, shared);
                     }
-                    false => evaluate_shared(
-                        kernel,
-                        data,
-                        interaction,
-                        i,
-                        list.candidates(i),
-                        inside,
-                        f,
-                        shared,
-                    ),
+                    false => {
+                        let candidates = list.candidates(i);
+                        let slots = (inside, f, shared);
+                        evaluate_shared(kernel, data, interaction, i, candidates, slots, changed);
+                    }
                 }
             }
         });
@@ -419,9 +445,14 @@ pub fn pair_sums<K: Kernel, I: PairInteraction>(
                 let base = list.offset(b * BLOCK);
                 for (k, count) in counts.iter_mut().enumerate() {
                     let i = b * BLOCK + k;
-                    let own = list.offset(i) - base..list.offset(i + 1) - base;
-                    let (js, slots) = (&mut js[own.clone()], &mut slots[own]);
-                    *count = record_pairs(list, inside, i, js, slots);
+                    // At a new list every particle is recorded; else only those
+                    // whose pairs changed (their records are what a new
+                    // recording would write).
+                    if changed[i].swap(false, Ordering::Relaxed) || all_new {
+                        let own = list.offset(i) - base..list.offset(i + 1) - base;
+                        let (js, slots) = (&mut js[own.clone()], &mut slots[own]);
+                        *count = record_pairs(list, inside, i, js, slots);
+                    }
                 }
             });
     }
@@ -485,10 +516,14 @@ fn pair_of(me: &PairData, o: &PairData, f: f64) -> Pair {
     }
 }
 
+/// Particle i's slots (its candidate range) of the per-slot arrays: whether
+/// within the support, kernel factor, shared part.
+type OwnSlots<'a> = (&'a mut [bool], &'a mut [f64], &'a mut [Shared]);
+
 /// Tests particle i's higher candidates j > i against the support (the
 /// lower ones are j's to test) and, for those within, records the kernel
-/// factor and the shared part. The slices are i's candidate range.
-#[allow(clippy::too_many_arguments)]
+/// factor and the shared part. A pair that entered or left the support
+/// marks both its particles `changed`.
 #[inline]
 fn evaluate_shared<K: Kernel, I: PairInteraction>(
     kernel: &K,
@@ -496,9 +531,8 @@ fn evaluate_shared<K: Kernel, I: PairInteraction>(
     interaction: &I,
     i: usize,
     candidates: &[u32],
-    inside: &mut [bool],
-    f: &mut [f64],
-    shared: &mut [Shared],
+    (inside, f, shared): OwnSlots,
+    changed: &[AtomicBool],
 ) {
     let me = &data[i];
     let support = kernel.support_factor();
@@ -510,8 +544,13 @@ fn evaluate_shared<K: Kernel, I: PairInteraction>(
         let o = &data[j as usize];
         let mut pair = pair_of(me, o, 0.0);
         let reach = support * pair.h;
-        *inside = pair.r2 < reach * reach;
-        if *inside {
+        let within = pair.r2 < reach * reach;
+        if within != *inside {
+            *inside = within;
+            changed[i].store(true, Ordering::Relaxed);
+            changed[j as usize].store(true, Ordering::Relaxed);
+        }
+        if within {
             // hbar = h_i exactly when h_j = h_i: the division is done once.
             let inv_h = if o.h == me.h { me.inv_h } else { 1.0 / pair.h };
             pair.f = kernel.gradient_factor_of_inverse(pair.r2.sqrt(), inv_h);
@@ -849,5 +888,43 @@ mod tests {
         );
         assert_eq!(with_diffusion, from_both_sides(&list, &data, &diffusive));
         assert!(with_diffusion.iter().any(|s| s.diffusion != 0.0));
+
+        // A drift within the skin: pairs enter and leave the support; the
+        // cache re-records only the particles they belong to, and gives
+        // what a fresh cache gives.
+        let mut moved = data.clone();
+        for (k, d) in moved.iter_mut().enumerate() {
+            let a = k as f64 * 2.399;
+            d.x += 0.049 * D0 * a.cos();
+            d.y += 0.049 * D0 * a.sin();
+        }
+        cache.invalidate();
+        let mut kept = vec![ForceSums::default(); n];
+        pair_sums(
+            &CubicSpline,
+            &list,
+            &moved,
+            &momentum,
+            &mut kept,
+            &mut cache,
+        );
+        let mut fresh = vec![ForceSums::default(); n];
+        let mut new_cache = PairCache::default();
+        pair_sums(
+            &CubicSpline,
+            &list,
+            &moved,
+            &momentum,
+            &mut fresh,
+            &mut new_cache,
+        );
+        assert_eq!(kept, fresh);
+        assert_eq!(kept, from_both_sides(&list, &moved, &momentum));
+        let pairs = |sums: &[ForceSums]| sums.iter().map(|s| s.pairs).collect::<Vec<_>>();
+        assert_ne!(
+            pairs(&kept),
+            pairs(&evaluated),
+            "no pair crossed the support"
+        );
     }
 }
