@@ -63,9 +63,9 @@ pub struct BenchReport {
     /// Steps per second.
     pub steps_per_s: f64,
     /// Ordered pair interactions (i, j) with r_ij < 2h per second of wall
-    /// time, counted once per step (the momentum pass; each pair is
-    /// evaluated from both sides, so it counts twice; the continuity pass
-    /// over the same pairs is not counted again).
+    /// time, counted once per step (the momentum pass, where (i, j) and
+    /// (j, i) count as two though their shared part is computed once; the
+    /// continuity pass over the same pairs is not counted again).
     pub pairs_per_s: f64,
     /// Mean neighbours per particle (ordered pairs / particles / evaluations).
     pub neighbours_mean: f64,
