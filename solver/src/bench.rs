@@ -8,7 +8,7 @@ use std::time::Instant;
 
 use serde::Serialize;
 
-use crate::config::{CaseConfig, EosKind, Preset, WallKind};
+use crate::config::{CaseConfig, EosKind, IntegratorKind, Preset, WallKind};
 use crate::counters::Counters;
 use crate::error::SolverError;
 use crate::geometry::Geometry;
@@ -146,9 +146,12 @@ pub fn bench(config: &BenchConfig) -> Result<BenchReport, SolverError> {
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum BenchCase {
     /// `wetbed run --preset modern --depth 0.038 --res 10`: Tait, c0 =
-    /// 20 sqrt(g H), DBC walls, Fourtakas delta-SPH, leap-frog, CFL 0.2
-    /// (about 10,400 particles with the wall layers).
+    /// 20 sqrt(g H), DBC walls, Fourtakas delta-SPH, predictor-corrector,
+    /// CFL 0.4 (about 10,400 particles with the wall layers).
     ModernDbc,
+    /// The same with the preset's integration before: leap-frog at CFL 0.2
+    /// (the CFL of the DualSPHysics comparison), for the ratio in one run.
+    ModernLeapfrog,
     /// The paper's model at the physical c0, res 4: Morris EOS, q = (0.1,
     /// 0), penalty walls, c0 = 1484 m/s, CFL 0.9 (the paper matrices'),
     /// symplectic Euler (1,314 particles).
@@ -157,12 +160,17 @@ pub enum BenchCase {
 
 impl BenchCase {
     /// Both, in the order the bench runs them.
-    pub const ALL: [BenchCase; 2] = [BenchCase::ModernDbc, BenchCase::PhysicalC0];
+    pub const ALL: [BenchCase; 3] = [
+        BenchCase::ModernDbc,
+        BenchCase::ModernLeapfrog,
+        BenchCase::PhysicalC0,
+    ];
 
     /// The name the bench reports.
     pub fn name(self) -> &'static str {
         match self {
             BenchCase::ModernDbc => "modern-dbc-d38-res10",
+            BenchCase::ModernLeapfrog => "modern-leapfrog-cfl0.2-d38-res10",
             BenchCase::PhysicalC0 => "physical-c0-d38-res4",
         }
     }
@@ -175,9 +183,12 @@ impl BenchCase {
             ..CaseConfig::default()
         };
         match self {
-            BenchCase::ModernDbc => {
+            BenchCase::ModernDbc | BenchCase::ModernLeapfrog => {
                 Preset::Modern.apply(&mut case);
                 case.res = 10;
+                if self == BenchCase::ModernLeapfrog {
+                    (case.integrator, case.cfl) = (IntegratorKind::Leapfrog, 0.2);
+                }
             }
             BenchCase::PhysicalC0 => {
                 case.res = 4;

@@ -53,6 +53,9 @@ pub enum IntegratorKind {
     SymplecticEuler,
     /// Second order kick-drift-kick leap-frog.
     Leapfrog,
+    /// Second order symplectic predictor-corrector (DualSPHysics' default):
+    /// both rates of a state from one pass, two passes per step.
+    PredictorCorrector,
 }
 
 /// Pressure term of the momentum equation.
@@ -114,7 +117,10 @@ pub enum QConvention {
 #[serde(rename_all = "kebab-case")]
 pub enum Preset {
     /// Current weakly compressible practice: Tait EOS, c0 = 20 sqrt(g H),
-    /// DBC walls, Fourtakas delta-SPH 0.1, leap-frog, CFL 0.2.
+    /// DBC walls, Fourtakas delta-SPH 0.1, DualSPHysics' symplectic
+    /// predictor-corrector at CFL 0.4 (measured on d = 38 mm res 10: stable
+    /// to CFL 0.8, mean error 11.70 % against 11.76 % with leap-frog at
+    /// CFL 0.2, the preset before; README "Speed").
     Modern,
 }
 
@@ -129,8 +135,8 @@ impl Preset {
                 case.walls = WallKind::Dbc;
                 case.density_diffusion = DiffusionKind::Fourtakas;
                 case.delta = 0.1;
-                case.integrator = IntegratorKind::Leapfrog;
-                case.cfl = 0.2;
+                case.integrator = IntegratorKind::PredictorCorrector;
+                case.cfl = 0.4;
             }
         }
         case.preset = Some(self);
@@ -566,7 +572,7 @@ mod tests {
         assert_eq!(case.preset, Some(Preset::Modern));
         assert_eq!(case.eos, EosKind::Tait);
         assert_eq!(case.walls, WallKind::Dbc);
-        assert_eq!(case.integrator, IntegratorKind::Leapfrog);
+        assert_eq!(case.integrator, IntegratorKind::PredictorCorrector);
         assert_eq!(case.density_diffusion, DiffusionKind::Fourtakas);
         assert!((case.c0 - 24.261_079).abs() < 1e-6, "{}", case.c0);
         assert_eq!((case.cfl, case.res), (0.1, 6));

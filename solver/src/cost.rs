@@ -18,13 +18,23 @@ use crate::simulation::Simulation;
 use crate::timestep::courant_step;
 
 /// Passes of the pair loop per step of `integrator`: symplectic Euler
-/// runs continuity then momentum (2), leap-frog both twice (4). One walk of
-/// the candidates per new set of positions records the pairs; the other
-/// passes of the same positions replay them.
+/// runs continuity then momentum (2), leap-frog both twice (4), the
+/// predictor-corrector both at once twice (2).
 pub fn passes_per_step(integrator: IntegratorKind) -> u32 {
     match integrator {
         IntegratorKind::SymplecticEuler => 2,
         IntegratorKind::Leapfrog => 4,
+        IntegratorKind::PredictorCorrector => 2,
+    }
+}
+
+/// Walks of the neighbour candidates per step of `integrator`: one per set
+/// of positions a step evaluates (the predictor-corrector evaluates two,
+/// the others one); the other passes replay the pairs of the walk.
+pub fn walks_per_step(integrator: IntegratorKind) -> u32 {
+    match integrator {
+        IntegratorKind::PredictorCorrector => 2,
+        IntegratorKind::SymplecticEuler | IntegratorKind::Leapfrog => 1,
     }
 }
 
@@ -48,11 +58,14 @@ pub const CPU_S_PER_PARTICLE_WALK: f64 = 2.9e-7;
 /// i.e. none that the data can see.
 pub const CPU_S_PER_PARTICLE_REPLAY: f64 = 1.3e-7;
 
-/// CPU seconds per particle and step of `integrator`: one walk and
-/// [`passes_per_step`] - 1 replays.
+/// CPU seconds per particle and step of `integrator`: its
+/// [`walks_per_step`] walks and the rest of its [`passes_per_step`] as
+/// replays (a fused walk of both rates costs a walk: measured 0.30 us
+/// against 0.29).
 pub fn cpu_s_per_particle_step(integrator: IntegratorKind) -> f64 {
-    let replays = f64::from(passes_per_step(integrator) - 1);
-    CPU_S_PER_PARTICLE_WALK + replays * CPU_S_PER_PARTICLE_REPLAY
+    let walks = walks_per_step(integrator);
+    let replays = passes_per_step(integrator) - walks;
+    f64::from(walks) * CPU_S_PER_PARTICLE_WALK + f64::from(replays) * CPU_S_PER_PARTICLE_REPLAY
 }
 
 /// Bytes per particle of the checkpoint (its format's own constant, tested
@@ -156,6 +169,13 @@ mod tests {
         })
         .unwrap();
         assert!((leapfrog.cpu_s - 1314.0 * 2337.0 * 6.8e-7).abs() < 1e-9);
+        // The predictor-corrector walks twice: 2 x 2.9e-7 = 5.8e-7 s.
+        let predictor_corrector = estimate(&CaseConfig {
+            integrator: IntegratorKind::PredictorCorrector,
+            ..d38(4, 12.1)
+        })
+        .unwrap();
+        assert!((predictor_corrector.cpu_s - 1314.0 * 2337.0 * 5.8e-7).abs() < 1e-9);
     }
 
     /// DBC walls add their particles: the fluid is the tank's 632 and the

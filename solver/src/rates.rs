@@ -6,7 +6,10 @@
 //! the pressure of the new density, which makes the density-velocity
 //! (acoustic) coupling symplectic. Updating both from one pass is forward
 //! Euler on that coupling and grows without strong viscosity (measured: the
-//! d = 38 mm case with q1 = 0.1 blew up at 0.027 s).
+//! d = 38 mm case with q1 = 0.1 blew up at 0.027 s). The predictor-corrector
+//! is the exception: it takes both rates of a state in one pass
+//! ([`ContinuityAndMomentum`]), twice per step (a midpoint rule, not
+//! forward Euler).
 //!
 //! Each pair is evaluated once: an interaction splits a pair's terms into a
 //! part both sides share ([`PairInteraction::shared`], computed from the
@@ -111,8 +114,35 @@ pub struct Pair {
 }
 
 /// The part of a pair's terms that both sides share (see the module doc),
-/// in the units of the interaction.
+/// in the units of the interaction: two numbers for one equation's pass.
 pub type Shared = [f64; 2];
+
+/// What the pair cache keeps per slot for one interaction's shared parts:
+/// each width has its own vector, so that a two-number pass streams two
+/// numbers per pair and the fused pass three.
+#[derive(Debug, Clone, Default)]
+pub struct SharedSlots {
+    two: Vec<[f64; 2]>,
+    three: Vec<[f64; 3]>,
+}
+
+/// A shared part: fixed-size numbers the cache stores per slot.
+pub trait SharedPart: Copy + Default + Send + Sync {
+    /// This width's vector of the cache.
+    fn slots(store: &mut SharedSlots) -> &mut Vec<Self>;
+}
+
+impl SharedPart for [f64; 2] {
+    fn slots(store: &mut SharedSlots) -> &mut Vec<Self> {
+        &mut store.two
+    }
+}
+
+impl SharedPart for [f64; 3] {
+    fn slots(store: &mut SharedSlots) -> &mut Vec<Self> {
+        &mut store.three
+    }
+}
 
 /// What one pass of the pair loop adds up for each pair: the loop (cell
 /// walk, cut-off, kernel gradient) is written once in [`pair_sums`]; an
@@ -120,17 +150,26 @@ pub type Shared = [f64; 2];
 pub trait PairInteraction: Sync {
     /// The per-particle sums.
     type Sum: Default + Copy + Send;
+    /// What a pair's two sides share ([`Shared`] for one equation).
+    type Shared: SharedPart;
     /// The part of pair (i, j) that (j, i) shares, from i's side: `me` is
     /// i, `o` is j. Computed once per pair.
-    fn shared(&self, me: &PairData, o: &PairData, pair: &Pair) -> Shared;
+    fn shared(&self, me: &PairData, o: &PairData, pair: &Pair) -> Self::Shared;
     /// `shared` of (i, j) as (j, i) has it: its antisymmetric entries
     /// negated (none by default).
     #[inline(always)]
-    fn mirror(&self, shared: Shared) -> Shared {
+    fn mirror(&self, shared: Self::Shared) -> Self::Shared {
         shared
     }
     /// Adds pair (i, j) to i's sum from its shared part: `me` is i, `o` is j.
-    fn add(&self, me: &PairData, o: &PairData, pair: &Pair, shared: Shared, sum: &mut Self::Sum);
+    fn add(
+        &self,
+        me: &PairData,
+        o: &PairData,
+        pair: &Pair,
+        shared: Self::Shared,
+        sum: &mut Self::Sum,
+    );
     /// Adds pair (i, j) to i's sum evaluated from i's side alone (what the
     /// pair loop's sums equal bit for bit).
     #[inline(always)]
@@ -186,6 +225,7 @@ pub fn density_rate(rho: f64, sums: &DivergenceSums) -> f64 {
 
 impl<D: DensityDiffusion> PairInteraction for Continuity<D> {
     type Sum = DivergenceSums;
+    type Shared = Shared;
     /// v_ij . grad_i W_ij (symmetric: both factors change sign) and the
     /// diffusion's part (antisymmetric).
     #[inline(always)]
@@ -283,6 +323,7 @@ pub fn acceleration(sums: &ForceSums, wall: [f64; 2]) -> [f64; 2] {
 
 impl PairInteraction for Momentum {
     type Sum = ForceSums;
+    type Shared = Shared;
     #[inline(always)]
     fn shared(&self, me: &PairData, o: &PairData, pair: &Pair) -> Shared {
         [pressure_and_viscosity(self.viscosity, me, o, pair), 0.0]
@@ -299,6 +340,48 @@ impl PairInteraction for Momentum {
     #[inline(always)]
     fn skips(&self, me: &PairData) -> bool {
         !me.fluid
+    }
+}
+
+/// [`Continuity`] and [`Momentum`] of one state in one pass, for the
+/// integrators that take both rates from the same state (the symplectic
+/// predictor-corrector): each pair's geometry, kernel factor and neighbour
+/// data are read once for both. The sums are bit-identical to the two
+/// passes' (the same terms in the same order of operations).
+#[derive(Debug, Clone, Copy)]
+pub struct ContinuityAndMomentum<D = NoDiffusion> {
+    /// The continuity part.
+    pub continuity: Continuity<D>,
+    /// The momentum part.
+    pub momentum: Momentum,
+}
+
+impl<D: DensityDiffusion> PairInteraction for ContinuityAndMomentum<D> {
+    type Sum = (DivergenceSums, ForceSums);
+    /// v_ij . grad_i W_ij, the diffusion's part and the pressure and
+    /// viscosity of Eq. (15).
+    type Shared = [f64; 3];
+    #[inline(always)]
+    fn shared(&self, me: &PairData, o: &PairData, pair: &Pair) -> [f64; 3] {
+        let [v_grad, diffusion] = self.continuity.shared(me, o, pair);
+        let [pressure_and_viscosity, _] = self.momentum.shared(me, o, pair);
+        [v_grad, diffusion, pressure_and_viscosity]
+    }
+    #[inline(always)]
+    fn mirror(&self, [v_grad, diffusion, pv]: [f64; 3]) -> [f64; 3] {
+        let [v_grad, diffusion] = self.continuity.mirror([v_grad, diffusion]);
+        [v_grad, diffusion, pv]
+    }
+    /// A wall particle gets the continuity sums only (its density follows
+    /// the fluid; it is never accelerated).
+    #[inline(always)]
+    fn add(&self, me: &PairData, o: &PairData, pair: &Pair, shared: [f64; 3], s: &mut Self::Sum) {
+        let [v_grad, diffusion, pv] = shared;
+        self.continuity
+            .add(me, o, pair, [v_grad, diffusion], &mut s.0);
+        if me.fluid {
+            self.momentum.add(me, o, pair, [pv, 0.0], &mut s.1);
+        }
     }
 }
 
@@ -322,7 +405,7 @@ pub struct PairCache {
     /// grad_i W_ij / x_ij of the slot's pair, 1/m^4.
     f: Vec<f64>,
     /// The slot pair's [`PairInteraction::shared`] of the current pass.
-    shared: Vec<Shared>,
+    shared: SharedSlots,
     /// Neighbour j of each of i's pairs.
     pair_j: Vec<u32>,
     /// The slot holding each of i's pairs.
@@ -386,13 +469,17 @@ pub fn pair_sums<K: Kernel, I: PairInteraction>(
     let slots = list.slots();
     cache.inside.resize(slots, false);
     cache.f.resize(slots, 0.0);
-    cache.shared.resize(slots, [0.0; 2]);
+    I::Shared::slots(&mut cache.shared).resize(slots, I::Shared::default());
     cache.pair_j.resize(slots, 0);
     cache.pair_slot.resize(slots, 0);
     cache.count.resize(n, 0);
     cache.changed.resize_with(n, AtomicBool::default);
+    // Records are for one list build: a new build records every particle.
     let all_new = cache.recorded_for != Some(list.generation());
-    cache.recorded_for = Some(list.generation());
+    debug_assert!(!(replay && all_new), "a replay over another list's pairs");
+    if !replay {
+        cache.recorded_for = Some(list.generation());
+    }
     let PairCache {
         inside,
         f,
@@ -404,6 +491,7 @@ pub fn pair_sums<K: Kernel, I: PairInteraction>(
         valid,
         ..
     } = cache;
+    let shared = I::Shared::slots(shared);
     let changed = &changed[..];
     // Each pair's shared part, from its lower index.
     split_at_blocks(list, inside, n)
@@ -518,7 +606,7 @@ fn pair_of(me: &PairData, o: &PairData, f: f64) -> Pair {
 
 /// Particle i's slots (its candidate range) of the per-slot arrays: whether
 /// within the support, kernel factor, shared part.
-type OwnSlots<'a> = (&'a mut [bool], &'a mut [f64], &'a mut [Shared]);
+type OwnSlots<'a, S> = (&'a mut [bool], &'a mut [f64], &'a mut [S]);
 
 /// Tests particle i's higher candidates j > i against the support (the
 /// lower ones are j's to test) and, for those within, records the kernel
@@ -531,7 +619,7 @@ fn evaluate_shared<K: Kernel, I: PairInteraction>(
     interaction: &I,
     i: usize,
     candidates: &[u32],
-    (inside, f, shared): OwnSlots,
+    (inside, f, shared): OwnSlots<I::Shared>,
     changed: &[AtomicBool],
 ) {
     let me = &data[i];
@@ -570,7 +658,7 @@ fn replay_shared<I: PairInteraction>(
     first: usize,
     pairs: impl Iterator<Item = (usize, usize)>,
     f: &[f64],
-    shared: &mut [Shared],
+    shared: &mut [I::Shared],
 ) {
     let me = &data[i];
     for (j, slot) in pairs.filter(|&(j, _)| j > i) {
@@ -615,7 +703,7 @@ fn gather<I: PairInteraction>(
     i: usize,
     pairs: impl Iterator<Item = (usize, usize)>,
     f: &[f64],
-    shared: &[Shared],
+    shared: &[I::Shared],
 ) -> I::Sum {
     let me = &data[i];
     let mut s = I::Sum::default();
@@ -888,6 +976,23 @@ mod tests {
         );
         assert_eq!(with_diffusion, from_both_sides(&list, &data, &diffusive));
         assert!(with_diffusion.iter().any(|s| s.diffusion != 0.0));
+        // Both in one pass, evaluated and replayed: the two passes' bits.
+        let both = ContinuityAndMomentum {
+            continuity: diffusive,
+            momentum,
+        };
+        for evaluate in [true, false] {
+            if evaluate {
+                cache.invalidate();
+            }
+            let mut fused = vec![Default::default(); n];
+            pair_sums(&CubicSpline, &list, &data, &both, &mut fused, &mut cache);
+            let (divergence, forces): (Vec<_>, Vec<_>) = fused.into_iter().unzip();
+            assert_eq!(
+                (divergence, forces),
+                (with_diffusion.clone(), evaluated.clone())
+            );
+        }
 
         // A drift within the skin: pairs enter and leave the support; the
         // cache re-records only the particles they belong to, and gives

@@ -26,6 +26,7 @@ pub struct Shepard<K> {
 
 impl<K: Kernel> PairInteraction for Shepard<K> {
     type Sum = ShepardSums;
+    type Shared = Shared;
     /// W_ij (symmetric).
     #[inline(always)]
     fn shared(&self, _me: &PairData, _o: &PairData, pair: &Pair) -> Shared {

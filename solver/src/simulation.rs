@@ -19,8 +19,8 @@ use crate::kernel::{CubicSpline, Kernel, WendlandC2};
 use crate::neighbours::{CellGrid, NeighbourList};
 use crate::particles::{Particles, kind};
 use crate::rates::{
-    Continuity, DivergenceSums, ForceSums, Momentum, PairCache, PairData, PressureSplit,
-    acceleration, density_rate, pair_sums,
+    Continuity, ContinuityAndMomentum, DivergenceSums, ForceSums, Momentum, PairCache, PairData,
+    PressureSplit, acceleration, density_rate, pair_sums,
 };
 use crate::shepard::{Shepard, ShepardSums, shepard_density};
 use crate::smoothing::SmoothingLength;
@@ -46,6 +46,32 @@ macro_rules! with_kernel {
     };
 }
 
+/// Runs `$body` with `$d` bound to the density diffusion of `$sim`'s case,
+/// as a type (monomorphised like the kernel).
+macro_rules! with_diffusion {
+    ($sim:expr, $d:ident => $body:expr) => {
+        match $sim.diffusion {
+            DiffusionKind::None => {
+                let $d = NoDiffusion;
+                $body
+            }
+            DiffusionKind::Molteni => {
+                let $d = Molteni {
+                    delta_c0: $sim.delta_c0,
+                };
+                $body
+            }
+            DiffusionKind::Fourtakas => {
+                let $d = Fourtakas {
+                    delta_c0: $sim.delta_c0,
+                    hydrostatic_gradient: RHO0 * GRAVITY / $sim.eos.sound_speed(RHO0).powi(2),
+                };
+                $body
+            }
+        }
+    };
+}
+
 /// Skin of the neighbour list over the pair support 2 h0: list candidates
 /// reach 10 % beyond the support (about 24 candidates per particle for 19
 /// pairs on the lattice); the list is rebuilt when twice the largest
@@ -63,6 +89,15 @@ pub struct Rates {
     pub drho: Vec<f64>,
     /// dh/dt, Eq. (17), m/s.
     pub dh: Vec<f64>,
+}
+
+/// Saved fields of the state at a step's start, indexed by particle id.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct StepStart {
+    pub(crate) vx: Vec<f64>,
+    pub(crate) vy: Vec<f64>,
+    pub(crate) rho: Vec<f64>,
+    pub(crate) h: Vec<f64>,
 }
 
 /// One SPH simulation: the state, the models, and the step.
@@ -100,6 +135,12 @@ pub struct Simulation {
     eos_rho: Vec<f64>,
     divergence: Vec<DivergenceSums>,
     forces: Vec<ForceSums>,
+    /// The sums of the fused pass (sized at its first use).
+    both: Vec<(DivergenceSums, ForceSums)>,
+    /// The velocities, densities and smoothing lengths at the start of
+    /// the step, by particle id (the predictor-corrector's corrector starts
+    /// from them; the particles may be sorted again in between).
+    step_start: StepStart,
     /// The pairs and kernel factors recorded by the last walk of the list,
     /// replayed by every later pass at the same positions and h.
     cache: PairCache,
@@ -207,6 +248,8 @@ impl Simulation {
             eos_rho: vec![f64::NAN; n],
             divergence: vec![DivergenceSums::default(); n],
             forces: vec![ForceSums::default(); n],
+            both: Vec::new(),
+            step_start: StepStart::default(),
             cache: PairCache::default(),
             rates: Rates {
                 ax: vec![0.0; n],
@@ -421,16 +464,7 @@ impl Simulation {
     /// The continuity pass at the current state: drho/dt by Eq. (1) and
     /// dh/dt by Eq. (17). Needs [`Simulation::update_neighbours`] since the last drift.
     pub(crate) fn continuity_rates(&mut self) {
-        match self.diffusion {
-            DiffusionKind::None => self.continuity_pass(NoDiffusion),
-            DiffusionKind::Molteni => self.continuity_pass(Molteni {
-                delta_c0: self.delta_c0,
-            }),
-            DiffusionKind::Fourtakas => self.continuity_pass(Fourtakas {
-                delta_c0: self.delta_c0,
-                hydrostatic_gradient: RHO0 * GRAVITY / self.eos.sound_speed(RHO0).powi(2),
-            }),
-        }
+        with_diffusion!(self, diffusion => self.continuity_pass(diffusion));
     }
 
     /// The continuity pass with the density diffusion `diffusion`
@@ -447,6 +481,54 @@ impl Simulation {
             &mut self.divergence,
             &mut self.cache,
         ));
+        self.finish_continuity();
+        lap(&mut self.counters.pair_loop_s, now);
+        self.counters.evaluations += 1;
+    }
+
+    /// Both rates of the current state for time t from one pass of the pair
+    /// loop: what [`Simulation::continuity_rates`] and then
+    /// [`Simulation::momentum_rates`] give when the density does not change
+    /// between them (the same bits). Needs
+    /// [`Simulation::update_neighbours`] since the last drift.
+    pub(crate) fn all_rates(&mut self, t: f64) {
+        with_diffusion!(self, diffusion => self.fused_pass(t, diffusion));
+    }
+
+    /// [`Simulation::all_rates`] with the density diffusion `diffusion`.
+    fn fused_pass<D: DensityDiffusion>(&mut self, t: f64, diffusion: D) {
+        self.pack(true);
+        let mut now = Instant::now();
+        let both = ContinuityAndMomentum {
+            continuity: Continuity { diffusion },
+            momentum: self.momentum,
+        };
+        self.both.resize(self.data.len(), Default::default());
+        with_kernel!(self.kernel, k => pair_sums(
+            &k,
+            &self.neighbours,
+            &self.data,
+            &both,
+            &mut self.both,
+            &mut self.cache,
+        ));
+        (
+            &mut self.divergence[..],
+            &mut self.forces[..],
+            &self.both[..],
+        )
+            .into_par_iter()
+            .with_min_len(4096)
+            .for_each(|(divergence, forces, both)| (*divergence, *forces) = *both);
+        self.finish_continuity();
+        now = lap(&mut self.counters.pair_loop_s, now);
+        self.finish_momentum(t);
+        lap(&mut self.counters.walls_s, now);
+        self.counters.evaluations += 1;
+    }
+
+    /// drho/dt (Eq. (1)) and dh/dt (Eq. (17)) from the continuity sums.
+    fn finish_continuity(&mut self) {
         let (p, smoothing, sums) = (&self.particles, self.smoothing, &self.divergence);
         let r = &mut self.rates;
         (&mut r.drho[..], &mut r.dh[..])
@@ -457,8 +539,6 @@ impl Simulation {
                 *drho = density_rate(p.rho[i], &sums[i]);
                 *dh = smoothing.rate(p.h[i], -sums[i].mass_div / p.rho[i]);
             });
-        lap(&mut self.counters.pair_loop_s, now);
-        self.counters.evaluations += 1;
     }
 
     /// The zeroth-order Shepard filter on the fluid densities at the current
@@ -496,6 +576,14 @@ impl Simulation {
             &mut self.cache,
         ));
         now = lap(&mut self.counters.pair_loop_s, now);
+        self.finish_momentum(t);
+        lap(&mut self.counters.walls_s, now);
+        self.counters.evaluations += 1;
+    }
+
+    /// The accelerations (Eq. (15), the walls, gravity) and the force step
+    /// from the momentum sums, for time t.
+    fn finish_momentum(&mut self, t: f64) {
         let (p, walls, sums) = (&self.particles, self.walls.as_ref(), &self.forces);
         let r = &mut self.rates;
         self.force_step = (&mut r.ax[..], &mut r.ay[..])
@@ -513,8 +601,6 @@ impl Simulation {
                 force_step(p.h[i], (*ax * *ax + *ay * *ay).sqrt())
             })
             .reduce(|| f64::INFINITY, f64::min);
-        lap(&mut self.counters.walls_s, now);
-        self.counters.evaluations += 1;
         self.counters.particle_evaluations += p.len() as u64;
         self.counters.pairs += sums.iter().map(|s| u64::from(s.pairs)).sum::<u64>();
     }

@@ -65,8 +65,9 @@ fn blow_up_names_step_and_particle_and_keeps_dumps() {
 }
 
 /// Bit-identical state after 100 steps with 1 and 2 rayon threads, for the
-/// paper's models and for the ones beyond it (DBC walls, Wendland C2,
-/// Fourtakas delta-SPH, Shepard filter every 10 steps).
+/// paper's models, for the ones beyond it (DBC walls, Wendland C2,
+/// Fourtakas delta-SPH, Shepard filter every 10 steps) and for the modern
+/// preset (its predictor-corrector).
 #[test]
 fn results_do_not_depend_on_the_thread_count() {
     let paper = CaseConfig {
@@ -80,7 +81,9 @@ fn results_do_not_depend_on_the_thread_count() {
         shepard: 10,
         ..paper.clone()
     };
-    for case in [paper, beyond] {
+    let mut modern = paper.clone();
+    wetbed_solver::Preset::Modern.apply(&mut modern);
+    for case in [paper, beyond, modern] {
         let run = |threads: usize| {
             let pool = rayon::ThreadPoolBuilder::new()
                 .num_threads(threads)

@@ -188,6 +188,28 @@ fn still_water_dbc_leapfrog() {
     within_5_percent("bed probe pressure", bed.probe);
 }
 
+/// The predictor-corrector (DualSPHysics' scheme, both rates from one
+/// pass): at rest on penalty walls, and on DBC walls with Fourtakas's
+/// delta-SPH (the modern preset's models), hydrostatic within 5 %.
+#[test]
+fn still_water_penalty_predictor_corrector() {
+    let bed = still_water(models(
+        WallKind::Penalty,
+        IntegratorKind::PredictorCorrector,
+    ));
+    within_5_percent("bed contact load", bed.contact_load);
+}
+
+#[test]
+fn still_water_dbc_fourtakas_predictor_corrector() {
+    let bed = still_water(Models {
+        density_diffusion: DiffusionKind::Fourtakas,
+        ..models(WallKind::Dbc, IntegratorKind::PredictorCorrector)
+    });
+    within_5_percent("bottom-row pressure", bed.bottom_row);
+    within_5_percent("bed probe pressure", bed.probe);
+}
+
 /// The bottom pressure within 5 % of rho0 g H. Not met with the penalty
 /// walls: the lowest layer has no kernel support below it, the truncated
 /// (P_i + P_j) sum pushes it onto the bed, and it settles compressed; measured

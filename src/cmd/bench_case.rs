@@ -9,7 +9,7 @@ use crate::exit::bad_input;
 /// Arguments of `wetbed bench case`.
 #[derive(Args)]
 #[command(after_help = "Examples:
-  wetbed bench case                        # both cases, 1 and 2 threads, to t = 0.02 s
+  wetbed bench case                        # the three cases, 1 and 2 threads, to t = 0.02 s
   wetbed bench case --case modern --threads 2 --t-end 0.3
   wetbed bench case --json")]
 pub struct BenchCaseArgs {
@@ -19,7 +19,7 @@ pub struct BenchCaseArgs {
     /// End time of each run, s.
     #[arg(long, default_value_t = 0.02)]
     t_end: f64,
-    /// One case only (default: both).
+    /// One case only (default: all three).
     #[arg(long, value_enum)]
     case: Option<CaseChoice>,
     /// Print one JSON object per run (one line each) instead of a table.
@@ -30,8 +30,10 @@ pub struct BenchCaseArgs {
 /// The cases on the command line.
 #[derive(Clone, Copy, ValueEnum)]
 enum CaseChoice {
-    /// `--preset modern --depth 0.038 --res 10` (DBC walls, leap-frog).
+    /// `--preset modern --depth 0.038 --res 10` (DBC walls, predictor-corrector, CFL 0.4).
     Modern,
+    /// The same at the preset's integration before (leap-frog, CFL 0.2).
+    ModernLeapfrog,
     /// The paper's model at d = 38 mm, res 4, c0 = 1484 m/s, CFL 0.9.
     PhysicalC0,
 }
@@ -49,6 +51,7 @@ pub fn execute(args: BenchCaseArgs) -> anyhow::Result<()> {
     };
     let cases = match args.case {
         Some(CaseChoice::Modern) => vec![BenchCase::ModernDbc],
+        Some(CaseChoice::ModernLeapfrog) => vec![BenchCase::ModernLeapfrog],
         Some(CaseChoice::PhysicalC0) => vec![BenchCase::PhysicalC0],
         None => BenchCase::ALL.to_vec(),
     };

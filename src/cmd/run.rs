@@ -108,7 +108,7 @@ struct CaseFlags {
     #[serde(skip_serializing_if = "Option::is_none")]
     cfl: Option<f64>,
     /// Time integration.
-    #[arg(long, value_name = "symplectic-euler|leapfrog", value_parser = kebab::<IntegratorKind>)]
+    #[arg(long, value_name = "symplectic-euler|leapfrog|predictor-corrector", value_parser = kebab::<IntegratorKind>)]
     #[serde(skip_serializing_if = "Option::is_none")]
     integrator: Option<IntegratorKind>,
     /// End time, s.

@@ -1,6 +1,6 @@
 //! Time integration (docs/model.md §2): one trait, one file per scheme.
 //!
-//! Both schemes are built from the simulation's stages: the continuity pass
+//! The schemes are built from the simulation's stages: the continuity pass
 //! and the density kick (rho, h), the momentum pass and the velocity kick
 //! (v), and the drift (x). The density is always kicked before the
 //! velocity that uses its pressure: that makes the acoustic (rho, v)
@@ -8,9 +8,11 @@
 //! explicit FE/SPH cycle such as LS-DYNA's (density rate, pressure, forces).
 
 mod leapfrog;
+mod predictor_corrector;
 mod symplectic_euler;
 
 pub use leapfrog::Leapfrog;
+pub use predictor_corrector::PredictorCorrector;
 pub use symplectic_euler::SymplecticEuler;
 
 use crate::config::IntegratorKind;
@@ -29,5 +31,6 @@ pub fn from_kind(kind: IntegratorKind) -> Box<dyn Integrator> {
     match kind {
         IntegratorKind::SymplecticEuler => Box::new(SymplecticEuler),
         IntegratorKind::Leapfrog => Box::new(Leapfrog),
+        IntegratorKind::PredictorCorrector => Box::new(PredictorCorrector),
     }
 }

@@ -480,19 +480,29 @@ mod tests {
     }
 
     /// 40 steps, a checkpoint through a file, 40 more from the restored
-    /// state: bit for bit the 80 steps of one uninterrupted simulation.
+    /// state: bit for bit the 80 steps of one uninterrupted simulation, with
+    /// each second-order integrator.
     #[test]
     fn a_restored_simulation_continues_bit_for_bit() {
+        for integrator in [IntegratorKind::Leapfrog, IntegratorKind::PredictorCorrector] {
+            restored_continues_bit_for_bit(CaseConfig {
+                integrator,
+                ..case()
+            });
+        }
+    }
+
+    fn restored_continues_bit_for_bit(case: CaseConfig) {
         let dir = tempfile::tempdir().unwrap();
         let path = dir.path().join(CHECKPOINT_FILE);
-        let mut straight = simulation();
+        let mut straight = Simulation::new(&case, &Geometry::of_case(&case)).unwrap();
         steps(&mut straight, 40);
-        straight.checkpoint(&case(), 3, 1.5).write(&path).unwrap();
+        straight.checkpoint(&case, 3, 1.5).write(&path).unwrap();
         steps(&mut straight, 40);
 
         let back = Checkpoint::read(&path).unwrap();
         assert_eq!((back.dumps_written, back.wall_time_s), (3, 1.5));
-        assert_eq!(back.case, case());
+        assert_eq!(back.case, case);
         let mut resumed = back.restore(&Geometry::of_case(&back.case), &path).unwrap();
         assert_eq!(resumed.steps, 40);
         steps(&mut resumed, 40);

@@ -77,6 +77,14 @@ impl Simulation {
     /// the drift see the state the next step starts from and their pairs
     /// can be replayed by it.
     pub(crate) fn drift(&mut self, dt: f64) {
+        self.drift_to(dt, self.time + dt, true);
+    }
+
+    /// [`Simulation::drift`] by dt to time `end` (prescribed particles are
+    /// put where they are then); `from_step_start` false keeps the
+    /// positions the step started from for the wall-crossing check (a
+    /// step's second drift).
+    pub(crate) fn drift_to(&mut self, dt: f64, end: f64, from_step_start: bool) {
         let start = Instant::now();
         self.cache.invalidate();
         let p = &mut self.particles;
@@ -91,13 +99,61 @@ impl Simulation {
             .into_par_iter()
             .with_min_len(4096)
             .for_each(|(x, y, xp, yp, vx, vy)| {
-                *xp = *x;
-                *yp = *y;
+                if from_step_start {
+                    (*xp, *yp) = (*x, *y);
+                }
                 *x += dt * vx;
                 *y += dt * vy;
             });
-        self.walls.prescribe(self.time + dt, p);
+        self.walls.prescribe(end, p);
         self.counters.integration_s += start.elapsed().as_secs_f64();
+    }
+
+    /// Keeps the velocities, densities and smoothing lengths of the step's
+    /// start, by particle id, for [`Simulation::restart_from_step_start`].
+    pub(crate) fn save_step_start(&mut self) {
+        let start = Instant::now();
+        let (p, saved) = (&self.particles, &mut self.step_start);
+        let n = p.len();
+        for field in [&mut saved.vx, &mut saved.vy, &mut saved.rho, &mut saved.h] {
+            field.resize(n, 0.0);
+        }
+        for (k, &id) in p.id.iter().enumerate() {
+            let id = id as usize;
+            (saved.vx[id], saved.vy[id]) = (p.vx[k], p.vy[k]);
+            (saved.rho[id], saved.h[id]) = (p.rho[k], p.h[k]);
+        }
+        self.counters.integration_s += start.elapsed().as_secs_f64();
+    }
+
+    /// The corrector of the symplectic predictor-corrector (docs/model.md
+    /// §2.7) from the rates of the step's midpoint: v and h start again from
+    /// the step's start and advance by dt, rho by
+    /// [`symplectic_density`].
+    pub(crate) fn correct_from_step_start(&mut self, dt: f64) {
+        let start = Instant::now();
+        let (p, r, saved) = (&mut self.particles, &self.rates, &self.step_start);
+        let fields = (&mut p.vx[..], &mut p.vy[..], &mut p.rho[..], &mut p.h[..]);
+        fields
+            .into_par_iter()
+            .zip(&p.id[..])
+            .zip(&p.kind[..])
+            .enumerate()
+            .with_min_len(4096)
+            .for_each(|(i, (((vx, vy, rho, h), &id), &which))| {
+                let id = id as usize;
+                *rho = symplectic_density(saved.rho[id], *rho, r.drho[i], dt);
+                if which != kind::FLUID {
+                    // As in the density kick: walls never pull the fluid in.
+                    *rho = rho.max(RHO0);
+                    return;
+                }
+                *vx = saved.vx[id] + dt * r.ax[i];
+                *vy = saved.vy[id] + dt * r.ay[i];
+                *h = saved.h[id];
+            });
+        self.counters.integration_s += start.elapsed().as_secs_f64();
+        self.kick_smoothing(dt);
     }
 
     /// The blow-up checks: finite state, inside the domain, density within
@@ -156,5 +212,32 @@ impl Simulation {
                 cause,
             }),
         }
+    }
+}
+
+/// The corrector's density of the symplectic scheme (DualSPHysics'
+/// `ComputeSymplecticCorr`; docs/model.md §2.7): rho_{n+1} = rho_n (2 -
+/// eps) / (2 + eps) with eps = -(drho/dt / rho)_{n+1/2} dt, kg/m^3, from the
+/// step's start density `rho_start`, the midpoint density `rho_half` and
+/// its rate `drho_half`. To second order it is rho_n + dt (drho/dt)_{n+1/2}
+/// (the midpoint rule) and, for a constant relative rate, exact to third.
+#[inline]
+pub fn symplectic_density(rho_start: f64, rho_half: f64, drho_half: f64, dt: f64) -> f64 {
+    let eps = -(drho_half / rho_half) * dt;
+    rho_start * (2.0 - eps) / (2.0 + eps)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// rho_n = 1000, rho_half = 1001, drho = 2002 kg/(m^3 s), dt = 1e-3 s:
+    /// eps = -(2002 / 1001) 1e-3 = -0.002, so rho = 1000 (2.002 / 1.998)
+    /// = 1002.002002002002 kg/m^3 (midpoint rule: 1000 + 2.002 = 1002.002).
+    #[test]
+    fn symplectic_density_by_hand() {
+        let rho = symplectic_density(1000.0, 1001.0, 2002.0, 1e-3);
+        assert!((rho - 1_002.002_002_002_002).abs() < 1e-9, "{rho}");
+        assert_eq!(symplectic_density(1000.0, 1001.0, 0.0, 1e-3), 1000.0);
     }
 }
