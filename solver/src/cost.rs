@@ -2,11 +2,10 @@
 //! `wetbed study --dry-run` can say what a matrix costs before it starts.
 //!
 //! CPU time = steps x particles x the cost of one particle in one step of
-//! the case's integrator (one walk of the neighbour candidates and the
-//! replays of its pairs by the step's other passes). The steps follow from
-//! Eq. (16) at the case's c0 and the flow's speed scale; the costs were
-//! measured (see [`CPU_S_PER_PARTICLE_REPLAY`]). The estimate covers the simulation and its output, not
-//! the post-processing (about a second per case).
+//! the case's integrator. The steps follow from Eq. (16) at the case's c0
+//! and the flow's speed scale; the costs were measured (see
+//! [`cpu_s_per_particle_step`]). The estimate covers the simulation and its
+//! output, not the post-processing (about a second per case).
 
 use serde::Serialize;
 
@@ -28,44 +27,39 @@ pub fn passes_per_step(integrator: IntegratorKind) -> u32 {
     }
 }
 
-/// Walks of the neighbour candidates per step of `integrator`: one per set
-/// of positions a step evaluates (the predictor-corrector evaluates two,
-/// the others one); the other passes replay the pairs of the walk.
-pub fn walks_per_step(integrator: IntegratorKind) -> u32 {
-    match integrator {
-        IntegratorKind::PredictorCorrector => 2,
-        IntegratorKind::SymplecticEuler | IntegratorKind::Leapfrog => 1,
-    }
-}
-
-/// CPU seconds per particle of the step's first pass, the one that walks
-/// the neighbour list's candidates and evaluates the kernel, with the rest
-/// of the step's work (EOS, walls, kicks, checks, list checks and rebuilds,
-/// output).
-pub const CPU_S_PER_PARTICLE_WALK: f64 = 2.9e-7;
-
-/// CPU seconds per particle of each further pass, which replays the pairs
-/// of the first.
+/// CPU seconds per particle and step of `integrator`: the simulation's
+/// wall time over its particle-steps in whole runs (to t = 0.55 s, the
+/// eight SPHERIC times) on one thread each, under a study's default load
+/// (one case per core) on this project's 2-core machine, d = 38 mm, on the
+/// cases that use each scheme (the models change the cost more than the
+/// passes do):
 ///
-/// Both constants fit `wetbed run --threads 1` CPU times (user + system)
-/// on this project's 2-core machine (while loaded by another build), d =
-/// 38 mm: the paper's model at c0 = 1484 m/s, CFL 0.9, to 0.02 s
-/// (symplectic Euler, 2 passes: 0.392, 0.430 and 0.425 us per
-/// particle-step at res 4, 6 and 10, 1,314 to 8,210 particles) and the
-/// modern preset to 0.1 s (leap-frog, 4 passes: 0.635, 0.673 and 0.729 us,
-/// 2,250 to 10,496 particles): walk + replay = 0.42 us, walk + 3 replays =
-/// 0.68 us. A fixed cost per step fitted beside them came out at -52 us,
-/// i.e. none that the data can see.
-pub const CPU_S_PER_PARTICLE_REPLAY: f64 = 1.3e-7;
-
-/// CPU seconds per particle and step of `integrator`: its
-/// [`walks_per_step`] walks and the rest of its [`passes_per_step`] as
-/// replays (a fused walk of both rates costs a walk: measured 0.30 us
-/// against 0.29).
+/// - symplectic Euler, the paper's model at c0 = 1484 m/s, CFL 0.9 (a walk
+///   of the candidates and a replay a step; `paper-reproduction`): the
+///   flowing ls-dyna Morris (0.1, 0) static-h cases 0.515, 0.512, 0.506
+///   and 0.527 us at res 4, 5, 6 and 10 (1,314 to 8,210 particles); the
+///   viscous eq13 flows less (res 4, Gruneisen, dynamic h: (0.1, 0) 0.39,
+///   (1, 1) 0.35 us, from their case times of 41.5 and 37.7 s): 0.45 us,
+///   which puts the flowing cases 13-15 % under the estimate, the eq13
+///   (0.1, 0) ones 13 % and the (1, 1) ones 25 % over it, and a res-4 part
+///   of the study (6 + 6 + 12 such cases) 10 % over it;
+/// - the predictor-corrector, the modern preset (two fused walks;
+///   `open-questions --filter preset=modern`): 0.654, 0.749 and 0.867 us
+///   at res 4, 6 and 10 (2,250 to 10,496 particles): 0.75 us;
+/// - leap-frog, the modern models at CFL 0.2 (a walk and three replays):
+///   0.85-0.87 us at res 6, two runs side by side: 0.80 us.
+///
+/// A run costs more per step once the water flows (pairs enter and leave
+/// the support, the list is rebuilt): the first 0.05 s of the
+/// physical-c0 res-4 case cost 0.335 us, the whole run alone 0.454 us and
+/// beside another case 0.515 us. One case at a time (`--jobs 1`) runs
+/// about 13 % under the estimate.
 pub fn cpu_s_per_particle_step(integrator: IntegratorKind) -> f64 {
-    let walks = walks_per_step(integrator);
-    let replays = passes_per_step(integrator) - walks;
-    f64::from(walks) * CPU_S_PER_PARTICLE_WALK + f64::from(replays) * CPU_S_PER_PARTICLE_REPLAY
+    match integrator {
+        IntegratorKind::SymplecticEuler => 4.5e-7,
+        IntegratorKind::Leapfrog => 8.0e-7,
+        IntegratorKind::PredictorCorrector => 7.5e-7,
+    }
 }
 
 /// Bytes per particle of the checkpoint (its format's own constant, tested
@@ -93,7 +87,7 @@ pub fn flow_speed_scale() -> f64 {
 /// The time step of Eq. (16), s: C_CFL h / (c + |v|) with h = h0 = 1.2 d0,
 /// c = c0 and |v| = [`flow_speed_scale`]. The solver's step also varies
 /// with h, c and |v| of each particle: the modern d = 38 mm res-10 run took
-/// 15,593 steps to 0.55 s against 16,096 estimated (3 % fewer).
+/// 7,798 steps to 0.55 s against 8,048 estimated (3 % fewer; at the preset's CFL 0.4).
 pub fn estimated_time_step(case: &CaseConfig) -> f64 {
     courant_step(
         case.cfl,
@@ -146,17 +140,17 @@ mod tests {
     fn the_d38_res4_case_costs_what_the_hand_count_says() {
         let e = estimate(&d38(4, 12.1)).unwrap();
         assert_eq!((e.particles, e.steps), (1314, 2337));
-        // Symplectic Euler: a walk and a replay, 2.9e-7 + 1.3e-7 = 4.2e-7 s.
+        // Symplectic Euler: 4.5e-7 s per particle-step.
         assert!(
-            (e.cpu_s - 1314.0 * 2337.0 * 4.2e-7).abs() < 1e-9,
+            (e.cpu_s - 1314.0 * 2337.0 * 4.5e-7).abs() < 1e-9,
             "{}",
             e.cpu_s
         );
     }
 
     /// The physical c0 takes (1484 + 2.43) / (12.1 + 2.43) = 102 times the
-    /// steps; leap-frog's step is a walk and three replays, 2.9e-7 + 3 x
-    /// 1.3e-7 = 6.8e-7 s per particle.
+    /// steps; a particle-step costs 8.0e-7 s with leap-frog, 7.5e-7 s with
+    /// the predictor-corrector.
     #[test]
     fn physical_c0_costs_a_hundred_times_more_steps() {
         let reduced = estimate(&d38(4, 12.1)).unwrap();
@@ -168,14 +162,13 @@ mod tests {
             ..d38(4, 12.1)
         })
         .unwrap();
-        assert!((leapfrog.cpu_s - 1314.0 * 2337.0 * 6.8e-7).abs() < 1e-9);
-        // The predictor-corrector walks twice: 2 x 2.9e-7 = 5.8e-7 s.
+        assert!((leapfrog.cpu_s - 1314.0 * 2337.0 * 8.0e-7).abs() < 1e-9);
         let predictor_corrector = estimate(&CaseConfig {
             integrator: IntegratorKind::PredictorCorrector,
             ..d38(4, 12.1)
         })
         .unwrap();
-        assert!((predictor_corrector.cpu_s - 1314.0 * 2337.0 * 5.8e-7).abs() < 1e-9);
+        assert!((predictor_corrector.cpu_s - 1314.0 * 2337.0 * 7.5e-7).abs() < 1e-9);
     }
 
     /// DBC walls add their particles: the fluid is the tank's 632 and the

@@ -258,10 +258,16 @@ pub fn execute(args: RunArgs) -> anyhow::Result<()> {
             .expect("static progress template"),
     );
     let mut sink = Bar(bar);
-    let result = match start {
+    // The run goes on a worker of its own pool (RAYON_NUM_THREADS or one
+    // thread per core): every parallel loop of a step then starts on a
+    // worker instead of being handed from the main thread to the pool and
+    // waited for, a thread wake-up per loop (measured: 18 % of a 1-thread
+    // physical-c0 res-4 run in scheduler calls).
+    let pool = rayon::ThreadPoolBuilder::new().build()?;
+    let result = pool.install(|| match start {
         Start::Fresh => wetbed_solver::run_case(&case, &out, &mut sink),
         Start::Resume => wetbed_solver::run::resume_run(&out, &mut sink),
-    };
+    });
     sink.0.finish_and_clear();
     match result {
         Ok(summary) => {
