@@ -110,7 +110,7 @@ impl Simulation {
     }
 
     /// Keeps the velocities, densities and smoothing lengths of the step's
-    /// start, by particle id, for [`Simulation::restart_from_step_start`].
+    /// start, by particle id, for [`Simulation::correct_from_step_start`].
     pub(crate) fn save_step_start(&mut self) {
         let start = Instant::now();
         let (p, saved) = (&self.particles, &mut self.step_start);
@@ -219,8 +219,8 @@ impl Simulation {
 /// `ComputeSymplecticCorr`; docs/model.md §2.7): rho_{n+1} = rho_n (2 -
 /// eps) / (2 + eps) with eps = -(drho/dt / rho)_{n+1/2} dt, kg/m^3, from the
 /// step's start density `rho_start`, the midpoint density `rho_half` and
-/// its rate `drho_half`. To second order it is rho_n + dt (drho/dt)_{n+1/2}
-/// (the midpoint rule) and, for a constant relative rate, exact to third.
+/// its rate `drho_half`. To second order in dt it is the midpoint rule
+/// rho_n + dt (drho/dt)_{n+1/2} (rho_n / rho_{n+1/2} = 1 - eps/2 + O(dt^2)).
 #[inline]
 pub fn symplectic_density(rho_start: f64, rho_half: f64, drho_half: f64, dt: f64) -> f64 {
     let eps = -(drho_half / rho_half) * dt;
