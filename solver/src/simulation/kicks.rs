@@ -220,7 +220,7 @@ impl Simulation {
 /// eps) / (2 + eps) with eps = -(drho/dt / rho)_{n+1/2} dt, kg/m^3, from the
 /// step's start density `rho_start`, the midpoint density `rho_half` and
 /// its rate `drho_half`. To second order in dt it is the midpoint rule
-/// rho_n + dt (drho/dt)_{n+1/2} (rho_n / rho_{n+1/2} = 1 - eps/2 + O(dt^2)).
+/// rho_n + dt (drho/dt)_{n+1/2} (rho_n / rho_{n+1/2} = 1 + eps/2 + O(dt^2)).
 #[inline]
 pub fn symplectic_density(rho_start: f64, rho_half: f64, drho_half: f64, dt: f64) -> f64 {
     let eps = -(drho_half / rho_half) * dt;
