@@ -105,8 +105,10 @@ impl CellGrid {
 
 /// Particles per block of the list build and of the pair loop: blocks are
 /// processed in parallel and joined in index order, so nothing depends on
-/// the thread count.
-pub const BLOCK: usize = 512;
+/// the thread count. 128 rather than 512: the paper's res-4 case (1,314
+/// particles) then splits into 11 blocks, not 3 for two threads (2-thread
+/// bench 1.27x faster, the same bytes).
+pub const BLOCK: usize = 128;
 
 /// A Verlet neighbour list: for each particle, the particles that were
 /// within the pair support plus a `skin` when it was built, in the fixed
