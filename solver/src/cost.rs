@@ -16,17 +16,6 @@ use crate::geometry::Geometry;
 use crate::simulation::Simulation;
 use crate::timestep::courant_step;
 
-/// Passes of the pair loop per step of `integrator`: symplectic Euler
-/// runs continuity then momentum (2), leap-frog both twice (4), the
-/// predictor-corrector both at once twice (2).
-pub fn passes_per_step(integrator: IntegratorKind) -> u32 {
-    match integrator {
-        IntegratorKind::SymplecticEuler => 2,
-        IntegratorKind::Leapfrog => 4,
-        IntegratorKind::PredictorCorrector => 2,
-    }
-}
-
 /// CPU seconds per particle and step of `integrator`: the simulation's
 /// wall time over its particle-steps in whole runs (to t = 0.55 s, the
 /// eight SPHERIC times) on one thread each, under a study's default load
