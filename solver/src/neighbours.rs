@@ -128,6 +128,13 @@ pub struct NeighbourList {
     /// For slot (i, j): the slot of (j, i) in j's row (the list is
     /// symmetric: its test is).
     mate: Vec<u32>,
+    /// In the first `upper_count[i]` slots of i's candidate range: the
+    /// positions (0-based in the row) of i's candidates j > i, in row order.
+    /// The pair loop evaluates each pair from its lower index: this lets it
+    /// walk those without testing every candidate.
+    upper: Vec<u32>,
+    /// Candidates j > i of each particle i.
+    upper_count: Vec<u32>,
     /// Builds so far: a cache of per-slot data is valid for one build.
     generation: u64,
     x_ref: Vec<f64>,
@@ -147,6 +154,14 @@ impl NeighbourList {
     #[inline]
     pub fn offset(&self, i: usize) -> usize {
         self.start[i] as usize
+    }
+
+    /// The positions in i's row ([`NeighbourList::candidates`]) of its
+    /// candidates j > i, in row order.
+    #[inline]
+    pub fn upper(&self, i: usize) -> &[u32] {
+        let first = self.start[i] as usize;
+        &self.upper[first..first + self.upper_count[i] as usize]
     }
 
     /// The slot of pair (j, i) for the slot of pair (i, j).
@@ -248,30 +263,43 @@ impl NeighbourList {
 }
 
 impl NeighbourList {
-    /// Fills `mate`: each slot (i, j)'s position of i in j's row.
+    /// Fills `mate` (each slot (i, j)'s position of i in j's row) and the
+    /// rows' upper candidates ([`NeighbourList::upper`]).
     fn find_mates(&mut self) {
         let n = self.start.len() - 1;
-        let blocks: Vec<Vec<u32>> = (0..n.div_ceil(BLOCK))
+        let blocks: Vec<(Vec<u32>, Vec<u32>, Vec<u32>)> = (0..n.div_ceil(BLOCK))
             .into_par_iter()
             .map(|b| {
                 let range = b * BLOCK..((b + 1) * BLOCK).min(n);
-                let mut mates =
-                    Vec::with_capacity(self.offset(range.end) - self.offset(range.start));
+                let slots = self.offset(range.end) - self.offset(range.start);
+                let (mut mates, mut upper) = (Vec::with_capacity(slots), vec![0; slots]);
+                let mut upper_count = Vec::with_capacity(range.len());
                 for i in range {
-                    for &j in self.candidates(i) {
+                    let row_upper = &mut upper[mates.len()..];
+                    let mut count = 0;
+                    for (k, &j) in self.candidates(i).iter().enumerate() {
                         let row = self.candidates(j as usize);
                         let at = row.iter().position(|&k| k as usize == i);
                         // The test of `build` is symmetric in i and j bit for bit.
                         let at = at.expect("neighbour list rows are symmetric");
                         mates.push((self.offset(j as usize) + at) as u32);
+                        if j as usize > i {
+                            row_upper[count] = k as u32;
+                            count += 1;
+                        }
                     }
+                    upper_count.push(count as u32);
                 }
-                mates
+                (mates, upper, upper_count)
             })
             .collect();
         self.mate.clear();
-        for mates in blocks {
+        self.upper.clear();
+        self.upper_count.clear();
+        for (mates, upper, upper_count) in blocks {
             self.mate.extend_from_slice(&mates);
+            self.upper.extend_from_slice(&upper);
+            self.upper_count.extend_from_slice(&upper_count);
         }
     }
 }
@@ -374,5 +402,41 @@ mod tests {
         p.x[7] -= 0.5 * skin;
         p.h[3] += 0.5 * skin;
         assert!(list.is_stale(&p, support), "growth of h must be seen");
+    }
+
+    /// Each row's `upper` is the positions of its candidates j > i in row
+    /// order, and each slot's mate is the slot of the same pair in j's row,
+    /// over more particles than one block (the bookkeeping is per block).
+    #[test]
+    fn rows_know_their_upper_candidates_and_mates() {
+        let mut p = Particles::default();
+        let h = 0.01;
+        for k in 0..3 * BLOCK {
+            let (col, row) = ((k % 40) as f64, (k / 40) as f64);
+            p.push(0, [col * 0.008 + 0.001 * row, row * 0.008], 1000.0, h, 0.1);
+        }
+        let (support, skin) = (2.0, 0.002);
+        let mut grid = CellGrid::default();
+        grid.rebuild(&mut p, support * h + skin);
+        let mut list = NeighbourList::default();
+        list.build(&grid, &p, support, skin);
+        let mut uppers = 0;
+        for i in 0..p.len() {
+            let row = list.candidates(i);
+            let expected: Vec<u32> = (0..row.len() as u32)
+                .filter(|&k| row[k as usize] as usize > i)
+                .collect();
+            assert_eq!(list.upper(i), &expected[..], "row {i}");
+            uppers += expected.len();
+            for (k, &j) in row.iter().enumerate() {
+                let mate = list.mate(list.offset(i) + k);
+                let mate_row = list.offset(j as usize)..list.offset(j as usize + 1);
+                assert!(mate_row.contains(&mate), "slot ({i}, {j})");
+                assert_eq!(list.j[mate] as usize, i, "slot ({i}, {j})");
+            }
+        }
+        // Each pair is once the upper candidate of its lower particle.
+        assert_eq!(2 * uppers, list.slots());
+        assert!(uppers > 3 * BLOCK, "{uppers} pairs: the lattice is too sparse");
     }
 }

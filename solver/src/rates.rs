@@ -397,7 +397,8 @@ impl<D: DensityDiffusion> PairInteraction for ContinuityAndMomentum<D> {
 /// in the first `count[i]` slots of its candidate range (a particle has at
 /// most as many pairs as candidates): its pairs in candidate order, as the
 /// neighbour j and the slot that holds the pair (i's own for j > i, the
-/// mate slot in j's row for j < i).
+/// mate slot in j's row for j < i); and in the first `upper_count[i]` slots,
+/// the positions in i's row of its pairs with j > i (the ones i computes).
 #[derive(Debug, Default)]
 pub struct PairCache {
     /// True when the slot's pair is within the support.
@@ -412,6 +413,10 @@ pub struct PairCache {
     pair_slot: Vec<u32>,
     /// Pairs per particle.
     count: Vec<u32>,
+    /// The row positions of each of i's pairs with j > i.
+    upper: Vec<u32>,
+    /// Pairs with j > i per particle.
+    upper_count: Vec<u32>,
     /// The list build the pairs were recorded for.
     recorded_for: Option<u64>,
     /// Particles whose pairs changed at this evaluation (a pair entered or
@@ -431,6 +436,8 @@ impl Clone for PairCache {
             pair_j: self.pair_j.clone(),
             pair_slot: self.pair_slot.clone(),
             count: self.count.clone(),
+            upper: self.upper.clone(),
+            upper_count: self.upper_count.clone(),
             recorded_for: None,
             changed: Vec::new(),
             valid: self.valid,
@@ -473,6 +480,8 @@ pub fn pair_sums<K: Kernel, I: PairInteraction>(
     cache.pair_j.resize(slots, 0);
     cache.pair_slot.resize(slots, 0);
     cache.count.resize(n, 0);
+    cache.upper.resize(slots, 0);
+    cache.upper_count.resize(n, 0);
     cache.changed.resize_with(n, AtomicBool::default);
     // Records are for one list build: a new build records every particle.
     let all_new = cache.recorded_for != Some(list.generation());
@@ -487,6 +496,8 @@ pub fn pair_sums<K: Kernel, I: PairInteraction>(
         pair_j,
         pair_slot,
         count,
+        upper,
+        upper_count,
         changed,
         valid,
         ..
@@ -510,13 +521,12 @@ pub fn pair_sums<K: Kernel, I: PairInteraction>(
                 );
                 match replay {
                     true => {
-                        let pairs = recorded(list, pair_j, pair_slot, count, i);
-                        replay_shared(data, interaction, i, list.offset(i), pairs, f, shared);
+                        let pairs = recorded_upper(list, upper, upper_count, i);
+                        replay_shared(data, interaction, i, list.candidates(i), pairs, f, shared);
                     }
                     false => {
-                        let candidates = list.candidates(i);
                         let slots = (inside, f, shared);
-                        evaluate_shared(kernel, data, interaction, i, candidates, slots, changed);
+                        evaluate_shared(kernel, data, interaction, i, list, slots, changed);
                     }
                 }
             }
@@ -527,19 +537,26 @@ pub fn pair_sums<K: Kernel, I: PairInteraction>(
         split_at_blocks(list, pair_j, n)
             .into_par_iter()
             .zip(split_at_blocks(list, pair_slot, n))
+            .zip(split_at_blocks(list, upper, n))
             .zip(count.par_chunks_mut(BLOCK))
+            .zip(upper_count.par_chunks_mut(BLOCK))
             .enumerate()
-            .for_each(|(b, ((js, slots), counts))| {
+            .for_each(|(b, ((((js, slots), uppers), counts), upper_counts))| {
                 let base = list.offset(b * BLOCK);
-                for (k, count) in counts.iter_mut().enumerate() {
+                let counts = counts.iter_mut().zip(upper_counts);
+                for (k, (count, upper_count)) in counts.enumerate() {
                     let i = b * BLOCK + k;
                     // At a new list every particle is recorded; else only those
                     // whose pairs changed (their records are what a new
                     // recording would write).
                     if changed[i].swap(false, Ordering::Relaxed) || all_new {
                         let own = list.offset(i) - base..list.offset(i + 1) - base;
-                        let (js, slots) = (&mut js[own.clone()], &mut slots[own]);
-                        *count = record_pairs(list, inside, i, js, slots);
+                        let record = Record {
+                            js: &mut js[own.clone()],
+                            slots: &mut slots[own.clone()],
+                            upper: &mut uppers[own],
+                        };
+                        (*count, *upper_count) = record_pairs(list, inside, i, record);
                     }
                 }
             });
@@ -590,6 +607,17 @@ fn recorded<'a>(
         .map(|(&j, &slot)| (j as usize, slot as usize))
 }
 
+/// The row positions of particle i's recorded pairs with j > i.
+#[inline(always)]
+fn recorded_upper<'a>(
+    list: &NeighbourList,
+    upper: &'a [u32],
+    upper_count: &[u32],
+    i: usize,
+) -> &'a [u32] {
+    &upper[list.offset(i)..list.offset(i) + upper_count[i] as usize]
+}
+
 /// The geometry of pair (i, j) from i's side, with kernel factor `f`.
 #[inline(always)]
 fn pair_of(me: &PairData, o: &PairData, f: f64) -> Pair {
@@ -618,80 +646,86 @@ fn evaluate_shared<K: Kernel, I: PairInteraction>(
     data: &[PairData],
     interaction: &I,
     i: usize,
-    candidates: &[u32],
+    list: &NeighbourList,
     (inside, f, shared): OwnSlots<I::Shared>,
     changed: &[AtomicBool],
 ) {
     let me = &data[i];
     let support = kernel.support_factor();
-    let slots = inside.iter_mut().zip(f).zip(shared);
-    for (&j, ((inside, f), shared)) in candidates.iter().zip(slots) {
-        if (j as usize) < i {
-            continue;
-        }
-        let o = &data[j as usize];
+    let candidates = list.candidates(i);
+    for &k in list.upper(i) {
+        let (j, k) = (candidates[k as usize] as usize, k as usize);
+        let o = &data[j];
         let mut pair = pair_of(me, o, 0.0);
         let reach = support * pair.h;
         let within = pair.r2 < reach * reach;
-        if within != *inside {
-            *inside = within;
+        if within != inside[k] {
+            inside[k] = within;
             changed[i].store(true, Ordering::Relaxed);
-            changed[j as usize].store(true, Ordering::Relaxed);
+            changed[j].store(true, Ordering::Relaxed);
         }
         if within {
             // hbar = h_i exactly when h_j = h_i: the division is done once.
             let inv_h = if o.h == me.h { me.inv_h } else { 1.0 / pair.h };
             pair.f = kernel.gradient_factor_of_inverse(pair.r2.sqrt(), inv_h);
-            *f = pair.f;
-            *shared = interaction.shared(me, o, &pair);
+            f[k] = pair.f;
+            shared[k] = interaction.shared(me, o, &pair);
         }
     }
 }
 
-/// The shared parts of particle i's recorded pairs with j > i; `f` and
-/// `shared` are i's candidate range, which starts at slot `first`.
+/// The shared parts of particle i's recorded pairs with j > i, given by
+/// their positions `upper` in i's row `candidates`; `f` and `shared` are
+/// i's candidate range.
 #[inline]
 fn replay_shared<I: PairInteraction>(
     data: &[PairData],
     interaction: &I,
     i: usize,
-    first: usize,
-    pairs: impl Iterator<Item = (usize, usize)>,
+    candidates: &[u32],
+    upper: &[u32],
     f: &[f64],
     shared: &mut [I::Shared],
 ) {
     let me = &data[i];
-    for (j, slot) in pairs.filter(|&(j, _)| j > i) {
-        let (o, k) = (&data[j], slot - first);
+    for &k in upper {
+        let (o, k) = (&data[candidates[k as usize] as usize], k as usize);
         shared[k] = interaction.shared(me, o, &pair_of(me, o, f[k]));
     }
 }
 
+/// Where [`record_pairs`] writes particle i's records (slices of its
+/// candidate range): each pair's neighbour and slot, and the row positions
+/// of the pairs with j > i.
+struct Record<'a> {
+    js: &'a mut [u32],
+    slots: &'a mut [u32],
+    upper: &'a mut [u32],
+}
+
 /// Records particle i's pairs within the support, in candidate order, in
-/// the first slots of `js` and `slots` (i's candidate range); returns how
-/// many.
+/// the first slots of `record`; returns how many, and how many have j > i.
 #[inline]
-fn record_pairs(
-    list: &NeighbourList,
-    inside: &[bool],
-    i: usize,
-    js: &mut [u32],
-    slots: &mut [u32],
-) -> u32 {
+fn record_pairs(list: &NeighbourList, inside: &[bool], i: usize, record: Record) -> (u32, u32) {
     let first = list.offset(i);
-    let mut n = 0;
+    let (mut n, mut n_upper) = (0, 0);
     for (k, &j) in list.candidates(i).iter().enumerate() {
-        let slot = if j as usize > i {
+        let upper = j as usize > i;
+        let slot = if upper {
             first + k
         } else {
             list.mate(first + k)
         };
         if inside[slot] {
-            (js[n], slots[n]) = (j, slot as u32);
+            (record.js[n], record.slots[n]) = (j, slot as u32);
             n += 1;
+            if upper {
+                record.upper[n_upper] = k as u32;
+                n_upper += 1;
+            }
         }
     }
-    n as u32
+    (n as u32, n_upper as u32)
 }
 
 /// The sum of particle i over its pairs, in candidate order, each from its
