@@ -437,6 +437,9 @@ mod tests {
         }
         // Each pair is once the upper candidate of its lower particle.
         assert_eq!(2 * uppers, list.slots());
-        assert!(uppers > 3 * BLOCK, "{uppers} pairs: the lattice is too sparse");
+        assert!(
+            uppers > 3 * BLOCK,
+            "{uppers} pairs: the lattice is too sparse"
+        );
     }
 }

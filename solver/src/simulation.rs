@@ -28,6 +28,14 @@ use crate::timestep::{courant_step, fit_to_target, force_step};
 use crate::viscosity::ViscosityCoefficients;
 use crate::walls::{DynamicBoundary, PenaltyContact, WallModel, wall_layers_for};
 
+/// Fewest particles per rayon task in the per-particle loops that evaluate
+/// a model (equation of state, walls, rates, checks). Why 256: at 1024 the
+/// paper's res-4 case (1,314 particles) never split, so on two threads
+/// these loops ran on one (2-thread physical-c0 bench 2.65 / 2.13 / 2.08 s
+/// -> 2.42 / 1.80 / 1.75 s to t = 0.05 s; one thread unchanged). The
+/// kicks, a few flops a particle, keep larger tasks.
+pub(crate) const MODEL_MIN_LEN: usize = 256;
+
 /// Runs `$body` with `$k` bound to the kernel value of `$kind`: the one
 /// place where the kernel choice becomes a type, so that every pair loop
 /// is monomorphised per kernel (a match per pass, never per pair).
@@ -385,7 +393,7 @@ impl Simulation {
         let (p, cfl) = (&self.particles, self.cfl);
         (0..p.len())
             .into_par_iter()
-            .with_min_len(1024)
+            .with_min_len(MODEL_MIN_LEN)
             .map(|i| {
                 courant_step(
                     cfl,
@@ -440,7 +448,7 @@ impl Simulation {
             .par_iter_mut()
             .zip(self.eos_rho.par_iter_mut())
             .enumerate()
-            .with_min_len(1024)
+            .with_min_len(MODEL_MIN_LEN)
             .for_each(|(i, (d, eos_rho))| {
                 let rho = p.rho[i];
                 (d.x, d.y, d.vx, d.vy) = (p.x[i], p.y[i], p.vx[i], p.vy[i]);
@@ -534,7 +542,7 @@ impl Simulation {
         (&mut r.drho[..], &mut r.dh[..])
             .into_par_iter()
             .enumerate()
-            .with_min_len(1024)
+            .with_min_len(MODEL_MIN_LEN)
             .for_each(|(i, (drho, dh))| {
                 *drho = density_rate(p.rho[i], &sums[i]);
                 *dh = smoothing.rate(p.h[i], -sums[i].mass_div / p.rho[i]);
@@ -552,7 +560,7 @@ impl Simulation {
             pair_sums(&k, list, data, &Shepard { kernel: k }, sums, cache);
             rho.par_iter_mut()
                 .enumerate()
-                .with_min_len(1024)
+                .with_min_len(MODEL_MIN_LEN)
                 .filter(|(i, _)| data[*i].fluid)
                 .for_each(|(i, rho)| {
                     let w0 = k.value(0.0, data[i].h);
@@ -589,7 +597,7 @@ impl Simulation {
         self.force_step = (&mut r.ax[..], &mut r.ay[..])
             .into_par_iter()
             .enumerate()
-            .with_min_len(1024)
+            .with_min_len(MODEL_MIN_LEN)
             .map(|(i, (ax, ay))| {
                 if p.kind[i] != kind::FLUID {
                     // Wall particles are never integrated (DBC).

@@ -6,7 +6,7 @@ use std::time::Instant;
 
 use rayon::prelude::*;
 
-use super::Simulation;
+use super::{MODEL_MIN_LEN, Simulation};
 use crate::constants::RHO0;
 use crate::error::SolverError;
 use crate::particles::kind;
@@ -166,7 +166,7 @@ impl Simulation {
         // find_map_first: the lowest failing index whatever the thread split.
         let failure = (0..p.len())
             .into_par_iter()
-            .with_min_len(4096)
+            .with_min_len(MODEL_MIN_LEN)
             .find_map_first(|i| {
                 let state = [p.x[i], p.y[i], p.vx[i], p.vy[i], p.rho[i], p.h[i]];
                 if state.iter().any(|v| !v.is_finite()) {
