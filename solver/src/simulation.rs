@@ -24,7 +24,7 @@ use crate::rates::{
 };
 use crate::shepard::{Shepard, ShepardSums, shepard_density};
 use crate::smoothing::SmoothingLength;
-use crate::timestep::{courant_step, fit_to_target, force_step};
+use crate::timestep::{courant_step, fit_to_target, force_step, force_step_of_ratio, h_over_accel};
 use crate::viscosity::ViscosityCoefficients;
 use crate::walls::{DynamicBoundary, PenaltyContact, WallModel, wall_layers_for};
 
@@ -594,21 +594,28 @@ impl Simulation {
     fn finish_momentum(&mut self, t: f64) {
         let (p, walls, sums) = (&self.particles, self.walls.as_ref(), &self.forces);
         let r = &mut self.rates;
-        self.force_step = (&mut r.ax[..], &mut r.ay[..])
+        let chunks = r.ax.par_chunks_mut(MODEL_MIN_LEN);
+        let smallest_ratio = (chunks, r.ay.par_chunks_mut(MODEL_MIN_LEN))
             .into_par_iter()
             .enumerate()
-            .with_min_len(MODEL_MIN_LEN)
-            .map(|(i, (ax, ay))| {
-                if p.kind[i] != kind::FLUID {
-                    // Wall particles are never integrated (DBC).
-                    (*ax, *ay) = (0.0, 0.0);
-                    return f64::INFINITY;
+            .map(|(chunk, (ax, ay))| {
+                let first = chunk * MODEL_MIN_LEN;
+                walls.accelerations(t, p, first, ax, ay);
+                let mut smallest = f64::INFINITY;
+                for (k, (ax, ay)) in ax.iter_mut().zip(ay).enumerate() {
+                    let i = first + k;
+                    if p.kind[i] != kind::FLUID {
+                        // Wall particles are never integrated (DBC).
+                        (*ax, *ay) = (0.0, 0.0);
+                        continue;
+                    }
+                    [*ax, *ay] = acceleration(&sums[i], [*ax, *ay]);
+                    smallest = smallest.min(h_over_accel(p.h[i], (*ax * *ax + *ay * *ay).sqrt()));
                 }
-                let wall = walls.acceleration(t, [p.x[i], p.y[i]], [p.vx[i], p.vy[i]]);
-                [*ax, *ay] = acceleration(&sums[i], wall);
-                force_step(p.h[i], (*ax * *ax + *ay * *ay).sqrt())
+                smallest
             })
             .reduce(|| f64::INFINITY, f64::min);
+        self.force_step = force_step_of_ratio(smallest_ratio);
         self.counters.particle_evaluations += p.len() as u64;
         self.counters.pairs += sums.iter().map(|s| u64::from(s.pairs)).sum::<u64>();
     }

@@ -23,6 +23,17 @@ pub trait WallModel: Send + Sync {
     /// position `x` moving with velocity `v`, m/s^2.
     fn acceleration(&self, t: f64, x: [f64; 2], v: [f64; 2]) -> [f64; 2];
 
+    /// [`WallModel::acceleration`] at time t of the `ax.len()` particles of
+    /// `p` from index `first` on, into `ax` and `ay` (the same bits as one
+    /// call per particle). A model overrides it to do once per call what
+    /// does not depend on the particle (the gate's position at t).
+    fn accelerations(&self, t: f64, p: &Particles, first: usize, ax: &mut [f64], ay: &mut [f64]) {
+        for (k, (ax, ay)) in ax.iter_mut().zip(ay).enumerate() {
+            let i = first + k;
+            [*ax, *ay] = self.acceleration(t, [p.x[i], p.y[i]], [p.vx[i], p.vy[i]]);
+        }
+    }
+
     /// Why a particle that moved from `from` to `to` during the step ending
     /// at time t went through a wall, or `None`.
     fn crossing(&self, t: f64, from: [f64; 2], to: [f64; 2]) -> Option<String>;

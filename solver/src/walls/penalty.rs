@@ -2,6 +2,7 @@
 
 use super::{WallModel, through_gate};
 use crate::geometry::{Gate, WallLine};
+use crate::particles::Particles;
 
 /// Penalty node-to-surface contact between the fluid particles (slave
 /// nodes) and rigid wall segments (master surface), docs/model.md §4.
@@ -80,6 +81,19 @@ impl PenaltyContact {
         [f * dx, f * dy]
     }
 
+    /// Penalty acceleration from the fixed walls and then the gate's
+    /// segment `gate` (where it is at the time asked), m/s^2.
+    #[inline]
+    fn push_from_all(&self, gate: Option<&Segment>, p: [f64; 2]) -> [f64; 2] {
+        let mut acc = [0.0, 0.0];
+        for segment in self.segments.iter().chain(gate) {
+            let f = self.push_from(segment, p);
+            acc[0] += f[0];
+            acc[1] += f[1];
+        }
+        acc
+    }
+
     /// The gate's segment at time t, if it still reaches below its top.
     fn gate_segment(&self, t: f64) -> Option<Segment> {
         let g = self.gate.as_ref()?;
@@ -124,14 +138,16 @@ impl WallModel for PenaltyContact {
     }
 
     fn acceleration(&self, t: f64, p: [f64; 2], _v: [f64; 2]) -> [f64; 2] {
-        let mut acc = [0.0, 0.0];
+        self.push_from_all(self.gate_segment(t).as_ref(), p)
+    }
+
+    /// The gate's segment once per call, not once per particle.
+    fn accelerations(&self, t: f64, p: &Particles, first: usize, ax: &mut [f64], ay: &mut [f64]) {
         let gate = self.gate_segment(t);
-        for segment in self.segments.iter().chain(gate.as_ref()) {
-            let f = self.push_from(segment, p);
-            acc[0] += f[0];
-            acc[1] += f[1];
+        for (k, (ax, ay)) in ax.iter_mut().zip(ay).enumerate() {
+            let i = first + k;
+            [*ax, *ay] = self.push_from_all(gate.as_ref(), [p.x[i], p.y[i]]);
         }
-        acc
     }
 
     fn crossing(&self, t: f64, from: [f64; 2], to: [f64; 2]) -> Option<String> {
@@ -192,6 +208,41 @@ mod tests {
             c.acceleration(0.05, [0.38 - 0.001, 0.05], [0.0, 0.0]),
             [0.0, 0.0]
         );
+    }
+
+    /// The batch gives each particle the bits of its own call, at the walls,
+    /// at both faces of the gate and under it, at two times of the lift.
+    #[test]
+    fn accelerations_are_the_per_particle_ones() {
+        let c = contact();
+        let mut p = Particles::default();
+        for k in 0..60 {
+            let s = f64::from(k) / 60.0;
+            for pos in [
+                [0.001 + s, 0.0015],
+                [0.3785 + 0.003 * s, 0.1 * s],
+                [0.0015, 0.15 * s],
+            ] {
+                p.push(0, pos, 1000.0, 0.0048, 0.016);
+            }
+        }
+        for t in [0.0, 0.05] {
+            let (mut ax, mut ay) = (vec![f64::NAN; p.len() - 7], vec![f64::NAN; p.len() - 7]);
+            c.accelerations(t, &p, 7, &mut ax, &mut ay);
+            for (k, (ax, ay)) in ax.iter().zip(&ay).enumerate() {
+                let i = 7 + k;
+                let one = c.acceleration(t, [p.x[i], p.y[i]], [0.0, 0.0]);
+                assert_eq!(
+                    [ax.to_bits(), ay.to_bits()],
+                    one.map(f64::to_bits),
+                    "particle {i}"
+                );
+            }
+            assert!(
+                ax.iter().any(|&a| a != 0.0),
+                "no particle felt a wall at t = {t}"
+            );
+        }
     }
 
     #[test]
