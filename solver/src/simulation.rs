@@ -684,6 +684,38 @@ mod tests {
         Simulation::new(&case, &Geometry::of_case(&case)).unwrap()
     }
 
+    /// Of two failing particles in different chunks of the check, the one
+    /// first in memory order is reported, on one thread and on two.
+    #[test]
+    fn the_check_reports_the_first_failing_particle() {
+        let mut sim = dam_break(0.038, 4);
+        let (late, early) = (3 * MODEL_MIN_LEN + 5, MODEL_MIN_LEN + 3);
+        sim.particles.rho[late] = f64::NAN;
+        sim.particles.vx[early] = f64::INFINITY;
+        for threads in [1, 2] {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap();
+            match pool.install(|| sim.check()) {
+                Err(SolverError::BlowUp {
+                    particle, cause, ..
+                }) => {
+                    assert_eq!(particle, sim.particles.id[early], "{threads} threads");
+                    assert!(cause.starts_with("non-finite state"), "{cause}");
+                }
+                other => panic!("{threads} threads: {other:?}"),
+            }
+        }
+        sim.particles.vx[early] = 0.0;
+        let Err(SolverError::BlowUp { particle, .. }) = sim.check() else {
+            panic!("the NaN density went unseen");
+        };
+        assert_eq!(particle, sim.particles.id[late]);
+        sim.particles.rho[late] = RHO0;
+        assert!(sim.check().is_ok());
+    }
+
     /// What `wetbed run ... --t-end 0.001` writes in its first dump: the
     /// fluid's sum of m / rho0 is 0.38 H + 1.62 d to 0.5 % at res 4, 5, 6,
     /// 10 for both depths (c0 = 1484: the hydrostatic compression, at most

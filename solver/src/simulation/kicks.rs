@@ -161,46 +161,17 @@ impl Simulation {
     /// in memory order is reported.
     pub(super) fn check(&mut self) -> Result<(), SolverError> {
         let start = Instant::now();
-        let p = &self.particles;
-        let [x0, x1, y0, y1] = self.domain;
-        // find_map_first: the lowest failing index whatever the thread split.
-        let failure = (0..p.len())
+        let n = self.particles.len();
+        // find_map_first over chunks, a plain search within each: the
+        // lowest failing index whatever the thread split, without rayon's
+        // per-item test of whether an earlier item has already failed.
+        let failure = (0..n.div_ceil(MODEL_MIN_LEN))
             .into_par_iter()
-            .with_min_len(MODEL_MIN_LEN)
-            .find_map_first(|i| {
-                let state = [p.x[i], p.y[i], p.vx[i], p.vy[i], p.rho[i], p.h[i]];
-                if state.iter().any(|v| !v.is_finite()) {
-                    return Some((
-                        i,
-                        format!("non-finite state (x, y, vx, vy, rho, h) = {state:?}"),
-                    ));
-                }
-                let fluid = p.kind[i] == kind::FLUID;
-                if fluid && (p.x[i] < x0 || p.x[i] > x1 || p.y[i] < y0 || p.y[i] > y1) {
-                    return Some((
-                        i,
-                        format!(
-                            "left the domain [{x0}, {x1}] x [{y0}, {y1}] m at ({:.5}, {:.5})",
-                            p.x[i], p.y[i]
-                        ),
-                    ));
-                }
-                let mu = p.rho[i] / RHO0 - 1.0;
-                if mu.abs() > self.density_bound {
-                    return Some((
-                        i,
-                        format!(
-                            "density {:.2} kg/m^3 is off rho0 by more than the bound {} ({:+.3})",
-                            p.rho[i], self.density_bound, mu
-                        ),
-                    ));
-                }
-                if !fluid {
-                    return None;
-                }
-                self.walls
-                    .crossing(self.time, [p.x_prev[i], p.y_prev[i]], [p.x[i], p.y[i]])
-                    .map(|why| (i, why))
+            .find_map_first(|chunk| {
+                let particles = chunk * MODEL_MIN_LEN..((chunk + 1) * MODEL_MIN_LEN).min(n);
+                particles
+                    .into_iter()
+                    .find_map(|i| self.failure_of(i).map(|why| (i, why)))
             });
         self.counters.checks_s += start.elapsed().as_secs_f64();
         match failure {
@@ -208,10 +179,42 @@ impl Simulation {
             Some((i, cause)) => Err(SolverError::BlowUp {
                 step: self.steps,
                 time: self.time,
-                particle: p.id[i],
+                particle: self.particles.id[i],
                 cause,
             }),
         }
+    }
+
+    /// Why particle i fails the blow-up checks, or `None`.
+    #[inline]
+    fn failure_of(&self, i: usize) -> Option<String> {
+        let p = &self.particles;
+        let [x0, x1, y0, y1] = self.domain;
+        let state = [p.x[i], p.y[i], p.vx[i], p.vy[i], p.rho[i], p.h[i]];
+        if state.iter().any(|v| !v.is_finite()) {
+            return Some(format!(
+                "non-finite state (x, y, vx, vy, rho, h) = {state:?}"
+            ));
+        }
+        let fluid = p.kind[i] == kind::FLUID;
+        if fluid && (p.x[i] < x0 || p.x[i] > x1 || p.y[i] < y0 || p.y[i] > y1) {
+            return Some(format!(
+                "left the domain [{x0}, {x1}] x [{y0}, {y1}] m at ({:.5}, {:.5})",
+                p.x[i], p.y[i]
+            ));
+        }
+        let mu = p.rho[i] / RHO0 - 1.0;
+        if mu.abs() > self.density_bound {
+            return Some(format!(
+                "density {:.2} kg/m^3 is off rho0 by more than the bound {} ({:+.3})",
+                p.rho[i], self.density_bound, mu
+            ));
+        }
+        if !fluid {
+            return None;
+        }
+        self.walls
+            .crossing(self.time, [p.x_prev[i], p.y_prev[i]], [p.x[i], p.y[i]])
     }
 }
 
