@@ -60,3 +60,19 @@ pub use geometry::Geometry;
 pub use output::manifest::{DumpEntry, ParticleCounts, RunManifest, RunStatus};
 pub use run::{NoProgress, Progress, ProgressSink, RunSummary, run_case};
 pub use simulation::Simulation;
+
+/// What several test modules share.
+#[cfg(test)]
+pub(crate) mod test_support {
+    /// A reproducible stream of uniform numbers in [0, 1) from `seed` (a
+    /// 64-bit linear congruential generator, Knuth's MMIX constants): test
+    /// inputs that look random but are the same on every run.
+    pub fn uniform(mut seed: u64) -> impl FnMut() -> f64 {
+        move || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        }
+    }
+}

@@ -322,13 +322,7 @@ mod tests {
     #[test]
     fn finds_every_close_pair() {
         let mut p = Particles::default();
-        let mut seed = 12345u64;
-        let mut next = || {
-            seed = seed
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (seed >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut next = crate::test_support::uniform(12345);
         for _ in 0..500 {
             p.push(0, [next() * 0.3, next() * 0.1], 1000.0, 0.01, 0.1);
         }
@@ -358,13 +352,7 @@ mod tests {
     #[test]
     fn list_stays_exact_within_the_skin() {
         let mut p = Particles::default();
-        let mut seed = 777u64;
-        let mut next = || {
-            seed = seed
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (seed >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut next = crate::test_support::uniform(777);
         let h = 0.01;
         for _ in 0..400 {
             p.push(0, [next() * 0.2, next() * 0.1], 1000.0, h, 0.1);

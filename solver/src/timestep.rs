@@ -75,13 +75,7 @@ mod tests {
     /// steps, bit for bit, over ratios that differ in their last bits.
     #[test]
     fn force_step_of_the_smallest_ratio_is_the_smallest_step() {
-        let mut seed = 99u64;
-        let mut next = || {
-            seed = seed
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (seed >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut next = crate::test_support::uniform(99);
         for _ in 0..200 {
             let h = 0.005 + 1e-3 * next();
             let accels: Vec<f64> = (0..50)
