@@ -45,6 +45,7 @@ pub mod run;
 pub mod shepard;
 pub mod simulation;
 pub mod smoothing;
+pub mod tasks;
 pub mod timestep;
 pub mod viscosity;
 pub mod walls;

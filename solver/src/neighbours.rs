@@ -13,6 +13,7 @@ use std::ops::Range;
 use rayon::prelude::*;
 
 use crate::particles::{Particles, PermuteScratch, kind::FLUID};
+use crate::tasks::STREAM_MIN_LEN;
 
 /// The cell-linked list of one step.
 #[derive(Debug, Clone, Default)]
@@ -195,7 +196,7 @@ impl NeighbourList {
         }
         let (moved2, grown) = (0..particles.len())
             .into_par_iter()
-            .with_min_len(4096)
+            .with_min_len(STREAM_MIN_LEN)
             .map(|i| {
                 let dx = particles.x[i] - self.x_ref[i];
                 let dy = particles.y[i] - self.y_ref[i];

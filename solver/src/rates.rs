@@ -903,11 +903,8 @@ mod tests {
     #[test]
     fn a_replay_gives_the_bits_of_an_evaluation() {
         let mut p = Particles::default();
-        let mut seed = 99u64;
-        let mut jitter = || {
-            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1);
-            ((seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5) * 0.2 * D0
-        };
+        let mut uniform = crate::test_support::uniform(99);
+        let mut jitter = || (uniform() - 0.5) * 0.2 * D0;
         for row in -3..10 {
             for col in 0..12 {
                 let which = if row < 0 { kind::WALL } else { kind::FLUID };

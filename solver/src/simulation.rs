@@ -24,17 +24,10 @@ use crate::rates::{
 };
 use crate::shepard::{Shepard, ShepardSums, shepard_density};
 use crate::smoothing::SmoothingLength;
+use crate::tasks::{MODEL_MIN_LEN, STREAM_MIN_LEN};
 use crate::timestep::{courant_step, fit_to_target, force_step, force_step_of_ratio, h_over_accel};
 use crate::viscosity::ViscosityCoefficients;
 use crate::walls::{DynamicBoundary, PenaltyContact, WallModel, wall_layers_for};
-
-/// Fewest particles per rayon task in the per-particle loops that evaluate
-/// a model (equation of state, walls, rates, checks). Why 256: at 1024 the
-/// paper's res-4 case (1,314 particles) never split, so on two threads
-/// these loops ran on one (2-thread physical-c0 bench 2.65 / 2.13 / 2.08 s
-/// -> 2.42 / 1.80 / 1.75 s to t = 0.05 s; one thread unchanged). The
-/// kicks, a few flops a particle, keep larger tasks.
-pub(crate) const MODEL_MIN_LEN: usize = 256;
 
 /// Runs `$body` with `$k` bound to the kernel value of `$kind`: the one
 /// place where the kernel choice becomes a type, so that every pair loop
@@ -526,7 +519,7 @@ impl Simulation {
             &self.both[..],
         )
             .into_par_iter()
-            .with_min_len(4096)
+            .with_min_len(STREAM_MIN_LEN)
             .for_each(|(divergence, forces, both)| (*divergence, *forces) = *both);
         self.finish_continuity();
         now = lap(&mut self.counters.pair_loop_s, now);

@@ -6,10 +6,11 @@ use std::time::Instant;
 
 use rayon::prelude::*;
 
-use super::{MODEL_MIN_LEN, Simulation};
+use super::Simulation;
 use crate::constants::RHO0;
 use crate::error::SolverError;
 use crate::particles::kind;
+use crate::tasks::{MODEL_MIN_LEN, STREAM_MIN_LEN};
 
 impl Simulation {
     /// Density advances by dt with the continuity rates.
@@ -18,7 +19,7 @@ impl Simulation {
         let (p, r) = (&mut self.particles, &self.rates);
         (&mut p.rho[..], &r.drho[..], &p.kind[..])
             .into_par_iter()
-            .with_min_len(4096)
+            .with_min_len(STREAM_MIN_LEN)
             .for_each(|(rho, drho, &which)| {
                 *rho += dt * drho;
                 if which != kind::FLUID {
@@ -42,7 +43,7 @@ impl Simulation {
         let (p, r, smoothing) = (&mut self.particles, &self.rates, self.smoothing);
         (&mut p.h[..], &r.dh[..], &p.kind[..])
             .into_par_iter()
-            .with_min_len(4096)
+            .with_min_len(STREAM_MIN_LEN)
             .filter(|(_, _, which)| **which == kind::FLUID)
             .for_each(|(h, dh, _)| *h = smoothing.clamp(*h + dt * dh));
         self.cache.invalidate();
@@ -61,7 +62,7 @@ impl Simulation {
             &p.kind[..],
         )
             .into_par_iter()
-            .with_min_len(4096)
+            .with_min_len(STREAM_MIN_LEN)
             .filter(|(.., which)| **which == kind::FLUID)
             .for_each(|(vx, vy, ax, ay, _)| {
                 *vx += dt * ax;
@@ -97,7 +98,7 @@ impl Simulation {
             &p.vy[..],
         )
             .into_par_iter()
-            .with_min_len(4096)
+            .with_min_len(STREAM_MIN_LEN)
             .for_each(|(x, y, xp, yp, vx, vy)| {
                 if from_step_start {
                     (*xp, *yp) = (*x, *y);
@@ -139,7 +140,7 @@ impl Simulation {
             .zip(&p.id[..])
             .zip(&p.kind[..])
             .enumerate()
-            .with_min_len(4096)
+            .with_min_len(STREAM_MIN_LEN)
             .for_each(|(i, (((vx, vy, rho, h), &id), &which))| {
                 let id = id as usize;
                 *rho = symplectic_density(saved.rho[id], *rho, r.drho[i], dt);
