@@ -397,8 +397,7 @@ impl<D: DensityDiffusion> PairInteraction for ContinuityAndMomentum<D> {
 /// in the first `count[i]` slots of its candidate range (a particle has at
 /// most as many pairs as candidates): its pairs in candidate order, as the
 /// neighbour j and the slot that holds the pair (i's own for j > i, the
-/// mate slot in j's row for j < i); and in the first `upper_count[i]` slots,
-/// the positions in i's row of its pairs with j > i (the ones i computes).
+/// mate slot in j's row for j < i).
 #[derive(Debug, Default)]
 pub struct PairCache {
     /// True when the slot's pair is within the support.
@@ -413,10 +412,6 @@ pub struct PairCache {
     pair_slot: Vec<u32>,
     /// Pairs per particle.
     count: Vec<u32>,
-    /// The row positions of each of i's pairs with j > i.
-    upper: Vec<u32>,
-    /// Pairs with j > i per particle.
-    upper_count: Vec<u32>,
     /// The list build the pairs were recorded for.
     recorded_for: Option<u64>,
     /// Particles whose pairs changed at this evaluation (a pair entered or
@@ -436,8 +431,6 @@ impl Clone for PairCache {
             pair_j: self.pair_j.clone(),
             pair_slot: self.pair_slot.clone(),
             count: self.count.clone(),
-            upper: self.upper.clone(),
-            upper_count: self.upper_count.clone(),
             recorded_for: None,
             changed: Vec::new(),
             valid: self.valid,
@@ -480,8 +473,6 @@ pub fn pair_sums<K: Kernel, I: PairInteraction>(
     cache.pair_j.resize(slots, 0);
     cache.pair_slot.resize(slots, 0);
     cache.count.resize(n, 0);
-    cache.upper.resize(slots, 0);
-    cache.upper_count.resize(n, 0);
     cache.changed.resize_with(n, AtomicBool::default);
     // Records are for one list build: a new build records every particle.
     let all_new = cache.recorded_for != Some(list.generation());
@@ -496,8 +487,6 @@ pub fn pair_sums<K: Kernel, I: PairInteraction>(
         pair_j,
         pair_slot,
         count,
-        upper,
-        upper_count,
         changed,
         valid,
         ..
@@ -521,8 +510,7 @@ pub fn pair_sums<K: Kernel, I: PairInteraction>(
                 );
                 match replay {
                     true => {
-                        let pairs = recorded_upper(list, upper, upper_count, i);
-                        replay_shared(data, interaction, i, list.candidates(i), pairs, f, shared);
+                        replay_shared(data, interaction, i, list, inside, f, shared);
                     }
                     false => {
                         let slots = (inside, f, shared);
@@ -537,26 +525,19 @@ pub fn pair_sums<K: Kernel, I: PairInteraction>(
         split_at_blocks(list, pair_j, n)
             .into_par_iter()
             .zip(split_at_blocks(list, pair_slot, n))
-            .zip(split_at_blocks(list, upper, n))
             .zip(count.par_chunks_mut(BLOCK))
-            .zip(upper_count.par_chunks_mut(BLOCK))
             .enumerate()
-            .for_each(|(b, ((((js, slots), uppers), counts), upper_counts))| {
+            .for_each(|(b, ((js, slots), counts))| {
                 let base = list.offset(b * BLOCK);
-                let counts = counts.iter_mut().zip(upper_counts);
-                for (k, (count, upper_count)) in counts.enumerate() {
+                for (k, count) in counts.iter_mut().enumerate() {
                     let i = b * BLOCK + k;
                     // At a new list every particle is recorded; else only those
                     // whose pairs changed (their records are what a new
                     // recording would write).
                     if changed[i].swap(false, Ordering::Relaxed) || all_new {
                         let own = list.offset(i) - base..list.offset(i + 1) - base;
-                        let record = Record {
-                            js: &mut js[own.clone()],
-                            slots: &mut slots[own.clone()],
-                            upper: &mut uppers[own],
-                        };
-                        (*count, *upper_count) = record_pairs(list, inside, i, record);
+                        let (js, slots) = (&mut js[own.clone()], &mut slots[own]);
+                        *count = record_pairs(list, inside, i, js, slots);
                     }
                 }
             });
@@ -605,17 +586,6 @@ fn recorded<'a>(
         .iter()
         .zip(&pair_slot[at])
         .map(|(&j, &slot)| (j as usize, slot as usize))
-}
-
-/// The row positions of particle i's recorded pairs with j > i.
-#[inline(always)]
-fn recorded_upper<'a>(
-    list: &NeighbourList,
-    upper: &'a [u32],
-    upper_count: &[u32],
-    i: usize,
-) -> &'a [u32] {
-    &upper[list.offset(i)..list.offset(i) + upper_count[i] as usize]
 }
 
 /// The geometry of pair (i, j) from i's side, with kernel factor `f`.
@@ -674,58 +644,55 @@ fn evaluate_shared<K: Kernel, I: PairInteraction>(
     }
 }
 
-/// The shared parts of particle i's recorded pairs with j > i, given by
-/// their positions `upper` in i's row `candidates`; `f` and `shared` are
-/// i's candidate range.
+/// The shared parts of particle i's pairs with j > i: its upper
+/// candidates within the support; `inside`, `f` and `shared` are i's
+/// candidate range.
 #[inline]
 fn replay_shared<I: PairInteraction>(
     data: &[PairData],
     interaction: &I,
     i: usize,
-    candidates: &[u32],
-    upper: &[u32],
+    list: &NeighbourList,
+    inside: &[bool],
     f: &[f64],
     shared: &mut [I::Shared],
 ) {
     let me = &data[i];
-    for &k in upper {
-        let (o, k) = (&data[candidates[k as usize] as usize], k as usize);
-        shared[k] = interaction.shared(me, o, &pair_of(me, o, f[k]));
+    let candidates = list.candidates(i);
+    for &k in list.upper(i) {
+        let k = k as usize;
+        if inside[k] {
+            let o = &data[candidates[k] as usize];
+            shared[k] = interaction.shared(me, o, &pair_of(me, o, f[k]));
+        }
     }
 }
 
-/// Where [`record_pairs`] writes particle i's records (slices of its
-/// candidate range): each pair's neighbour and slot, and the row positions
-/// of the pairs with j > i.
-struct Record<'a> {
-    js: &'a mut [u32],
-    slots: &'a mut [u32],
-    upper: &'a mut [u32],
-}
-
 /// Records particle i's pairs within the support, in candidate order, in
-/// the first slots of `record`; returns how many, and how many have j > i.
+/// the first slots of `js` and `slots` (i's candidate range); returns how
+/// many.
 #[inline]
-fn record_pairs(list: &NeighbourList, inside: &[bool], i: usize, record: Record) -> (u32, u32) {
+fn record_pairs(
+    list: &NeighbourList,
+    inside: &[bool],
+    i: usize,
+    js: &mut [u32],
+    slots: &mut [u32],
+) -> u32 {
     let first = list.offset(i);
-    let (mut n, mut n_upper) = (0, 0);
+    let mut n = 0;
     for (k, &j) in list.candidates(i).iter().enumerate() {
-        let upper = j as usize > i;
-        let slot = if upper {
+        let slot = if j as usize > i {
             first + k
         } else {
             list.mate(first + k)
         };
         if inside[slot] {
-            (record.js[n], record.slots[n]) = (j, slot as u32);
+            (js[n], slots[n]) = (j, slot as u32);
             n += 1;
-            if upper {
-                record.upper[n_upper] = k as u32;
-                n_upper += 1;
-            }
         }
     }
-    (n as u32, n_upper as u32)
+    n as u32
 }
 
 /// The sum of particle i over its pairs, in candidate order, each from its
