@@ -713,9 +713,13 @@ fn gather<I: PairInteraction>(
     }
     for (j, slot) in pairs {
         let o = &data[j];
+        // One index for both sides: with two, each with its own bounds
+        // check, the compiler keeps a (mispredicted) branch on j > i even
+        // where the mirror is the identity.
+        let part = shared[slot];
         let part = match j > i {
-            true => shared[slot],
-            false => interaction.mirror(shared[slot]),
+            true => part,
+            false => interaction.mirror(part),
         };
         interaction.add(me, o, &pair_of(me, o, f[slot]), part, &mut s);
     }
