@@ -28,10 +28,9 @@ pub trait WallModel: Send + Sync {
     /// call per particle). A model overrides it to do once per call what
     /// does not depend on the particle (the gate's position at t).
     fn accelerations(&self, t: f64, p: &Particles, first: usize, ax: &mut [f64], ay: &mut [f64]) {
-        for (k, (ax, ay)) in ax.iter_mut().zip(ay).enumerate() {
-            let i = first + k;
-            [*ax, *ay] = self.acceleration(t, [p.x[i], p.y[i]], [p.vx[i], p.vy[i]]);
-        }
+        fill_accelerations(first, ax, ay, |i| {
+            self.acceleration(t, [p.x[i], p.y[i]], [p.vx[i], p.vy[i]])
+        });
     }
 
     /// Why a particle that moved from `from` to `to` during the step ending
@@ -50,6 +49,21 @@ pub trait WallModel: Send + Sync {
 
     /// The gate (run.json `gate`).
     fn gate(&self) -> Option<&Gate>;
+}
+
+/// Writes `acceleration(i)` into `ax` and `ay` for the `ax.len()`
+/// particles from index `first` on: the loop of every
+/// [`WallModel::accelerations`].
+#[inline]
+pub(crate) fn fill_accelerations(
+    first: usize,
+    ax: &mut [f64],
+    ay: &mut [f64],
+    acceleration: impl Fn(usize) -> [f64; 2],
+) {
+    for (k, (ax, ay)) in ax.iter_mut().zip(ay).enumerate() {
+        [*ax, *ay] = acceleration(first + k);
+    }
 }
 
 /// Why a particle that moved from `from` to `to` in the step ending at time

@@ -1,6 +1,6 @@
 //! The paper's wall model: penalty node-to-surface contact, frictionless.
 
-use super::{WallModel, through_gate};
+use super::{WallModel, fill_accelerations, through_gate};
 use crate::geometry::{Gate, WallLine};
 use crate::particles::Particles;
 
@@ -144,10 +144,9 @@ impl WallModel for PenaltyContact {
     /// The gate's segment once per call, not once per particle.
     fn accelerations(&self, t: f64, p: &Particles, first: usize, ax: &mut [f64], ay: &mut [f64]) {
         let gate = self.gate_segment(t);
-        for (k, (ax, ay)) in ax.iter_mut().zip(ay).enumerate() {
-            let i = first + k;
-            [*ax, *ay] = self.push_from_all(gate.as_ref(), [p.x[i], p.y[i]]);
-        }
+        fill_accelerations(first, ax, ay, |i| {
+            self.push_from_all(gate.as_ref(), [p.x[i], p.y[i]])
+        });
     }
 
     fn crossing(&self, t: f64, from: [f64; 2], to: [f64; 2]) -> Option<String> {
