@@ -9,46 +9,58 @@
 
 use serde::Serialize;
 
-use crate::config::{CaseConfig, IntegratorKind};
+use crate::config::{CaseConfig, EosKind, IntegratorKind};
 use crate::constants::{GRAVITY, H0_OVER_D0, TANK_DEPTH};
 use crate::error::SolverError;
 use crate::geometry::Geometry;
 use crate::simulation::Simulation;
 use crate::timestep::courant_step;
 
-/// CPU seconds per particle and step of `integrator`: the simulation's
-/// wall time over its particle-steps in whole runs (to t = 0.55 s, the
-/// eight SPHERIC times) on one thread each, under a study's default load
-/// (one case per core) on this project's 2-core machine, d = 38 mm, on the
-/// cases that use each scheme (the models change the cost more than the
-/// passes do):
+/// CPU seconds per particle and step of `integrator` with the equation of
+/// state `eos`: the simulation's wall time over its particle-steps in whole
+/// runs (to t = 0.55 s, the eight SPHERIC times) on one thread each, under
+/// a study's default load (one case per core) on this project's 2-core
+/// machine, d = 38 mm, on the cases that use each scheme (the models
+/// change the cost more than the passes do). Measured at e2ea2d0
+/// (2026-12-23, the pair loop in AVX lanes):
 ///
 /// - symplectic Euler, the paper's model at c0 = 1484 m/s, CFL 0.9 (a walk
 ///   of the candidates and a replay a step; `paper-reproduction`): the
-///   flowing ls-dyna Morris (0.1, 0) static-h cases 0.515, 0.512, 0.506
-///   and 0.527 us at res 4, 5, 6 and 10 (1,314 to 8,210 particles); the
-///   viscous eq13 flows less (res 4, Gruneisen, dynamic h: (0.1, 0) 0.39,
-///   (1, 1) 0.35 us, from their case times of 41.5 and 37.7 s): 0.45 us,
-///   which puts the flowing cases 13-15 % under the estimate, the eq13
-///   (0.1, 0) ones 13 % and the (1, 1) ones 25 % over it, and a res-4 part
-///   of the study (6 + 6 + 12 such cases) 10 % over it;
+///   ls-dyna Morris (0.1, 0) static-h cases 0.243, 0.251, 0.288 and 0.297
+///   us at res 4, 5, 6 and 10 (1,314 to 8,210 particles), eq13 Morris
+///   (0.1, 0) 0.263 and 0.267 us (dynamic and static h): 0.27 us. Whole
+///   runs with the paper's two other laws cost more: Gruneisen (eq13
+///   (0.1, 0) and (1, 1), dynamic h, res 4) 0.368 and 0.351 us, 0.09 us
+///   more; the linear polynomial (ls-dyna (0.1, 0), res 4, alone: 0.294
+///   us against 0.212-0.224 us for Morris alone) 0.07 us more (a
+///   difference of runs alone, added to the loaded figure). Not the
+///   laws' own arithmetic: Gruneisen's pressure and sound speed are 1.1 %
+///   of the instructions of its run (cachegrind, to t = 0.01 s), and to
+///   t = 0.05 s its case costs 3 % more than Morris's; the difference
+///   grows over the run, with the flow;
 /// - the predictor-corrector, the modern preset (two fused walks;
-///   `open-questions --filter preset=modern`): 0.654, 0.749 and 0.867 us
-///   at res 4, 6 and 10 (2,250 to 10,496 particles): 0.75 us;
+///   `open-questions --filter preset=modern`): 0.635, 0.477 and 0.556 us
+///   at res 4, 6 and 10 (2,250 to 10,496 particles), and run again 0.521,
+///   0.626 and 0.659 us (this machine's noise): 0.55 us, which puts all
+///   six within -14 % and +19 % (the preset's Tait is in this figure);
 /// - leap-frog, the modern models at CFL 0.2 (a walk and three replays):
-///   0.85-0.87 us at res 6, two runs side by side: 0.80 us.
+///   0.565 us at res 6, beside the res-10 case above: 0.57 us.
 ///
 /// A run costs more per step once the water flows (pairs enter and leave
-/// the support, the list is rebuilt): the first 0.05 s of the
-/// physical-c0 res-4 case cost 0.335 us, the whole run alone 0.454 us and
-/// beside another case 0.515 us. One case at a time (`--jobs 1`) runs
-/// about 13 % under the estimate.
-pub fn cpu_s_per_particle_step(integrator: IntegratorKind) -> f64 {
-    match integrator {
-        IntegratorKind::SymplecticEuler => 4.5e-7,
-        IntegratorKind::Leapfrog => 8.0e-7,
-        IntegratorKind::PredictorCorrector => 7.5e-7,
-    }
+/// the support, the list is rebuilt), and one case alone (`--jobs 1`) runs
+/// about 15-20 % under the estimate.
+pub fn cpu_s_per_particle_step(integrator: IntegratorKind, eos: EosKind) -> f64 {
+    let scheme = match integrator {
+        IntegratorKind::SymplecticEuler => 2.7e-7,
+        IntegratorKind::Leapfrog => 5.7e-7,
+        IntegratorKind::PredictorCorrector => 5.5e-7,
+    };
+    let equation_of_state = match eos {
+        EosKind::Gruneisen => 0.9e-7,
+        EosKind::LinearPolynomial => 0.7e-7,
+        EosKind::Morris | EosKind::Tait => 0.0,
+    };
+    scheme + equation_of_state
 }
 
 /// Bytes per particle of the checkpoint (its format's own constant, tested
@@ -86,9 +98,10 @@ pub fn estimated_time_step(case: &CaseConfig) -> f64 {
     )
 }
 
-/// CPU seconds of `steps` steps of `particles` particles with `integrator`.
-pub fn cpu_s(particles: usize, steps: u64, integrator: IntegratorKind) -> f64 {
-    steps as f64 * particles as f64 * cpu_s_per_particle_step(integrator)
+/// CPU seconds of `steps` steps of `particles` particles with `integrator`
+/// and `eos`.
+pub fn cpu_s(particles: usize, steps: u64, integrator: IntegratorKind, eos: EosKind) -> f64 {
+    steps as f64 * particles as f64 * cpu_s_per_particle_step(integrator, eos)
 }
 
 /// The cost of `case` on the dam break: its particles (the solver's
@@ -102,7 +115,7 @@ pub fn estimate(case: &CaseConfig) -> Result<CostEstimate, SolverError> {
     Ok(CostEstimate {
         particles,
         steps,
-        cpu_s: cpu_s(particles, steps, case.integrator),
+        cpu_s: cpu_s(particles, steps, case.integrator, case.eos),
     })
 }
 
@@ -129,17 +142,18 @@ mod tests {
     fn the_d38_res4_case_costs_what_the_hand_count_says() {
         let e = estimate(&d38(4, 12.1)).unwrap();
         assert_eq!((e.particles, e.steps), (1314, 2337));
-        // Symplectic Euler: 4.5e-7 s per particle-step.
+        // Symplectic Euler with Gruneisen (the default): 2.7e-7 + 0.9e-7 s
+        // per particle-step.
         assert!(
-            (e.cpu_s - 1314.0 * 2337.0 * 4.5e-7).abs() < 1e-9,
+            (e.cpu_s - 1314.0 * 2337.0 * 3.6e-7).abs() < 1e-9,
             "{}",
             e.cpu_s
         );
     }
 
     /// The physical c0 takes (1484 + 2.43) / (12.1 + 2.43) = 102 times the
-    /// steps; a particle-step costs 8.0e-7 s with leap-frog, 7.5e-7 s with
-    /// the predictor-corrector.
+    /// steps; a particle-step with Gruneisen costs 6.6e-7 s with leap-frog,
+    /// 6.4e-7 s with the predictor-corrector, and 0.9e-7 s less with Morris.
     #[test]
     fn physical_c0_costs_a_hundred_times_more_steps() {
         let reduced = estimate(&d38(4, 12.1)).unwrap();
@@ -151,13 +165,19 @@ mod tests {
             ..d38(4, 12.1)
         })
         .unwrap();
-        assert!((leapfrog.cpu_s - 1314.0 * 2337.0 * 8.0e-7).abs() < 1e-9);
+        assert!((leapfrog.cpu_s - 1314.0 * 2337.0 * 6.6e-7).abs() < 1e-9);
         let predictor_corrector = estimate(&CaseConfig {
             integrator: IntegratorKind::PredictorCorrector,
             ..d38(4, 12.1)
         })
         .unwrap();
-        assert!((predictor_corrector.cpu_s - 1314.0 * 2337.0 * 7.5e-7).abs() < 1e-9);
+        assert!((predictor_corrector.cpu_s - 1314.0 * 2337.0 * 6.4e-7).abs() < 1e-9);
+        let morris = estimate(&CaseConfig {
+            eos: EosKind::Morris,
+            ..d38(4, 12.1)
+        })
+        .unwrap();
+        assert!((morris.cpu_s - 1314.0 * 2337.0 * 2.7e-7).abs() < 1e-9);
     }
 
     /// DBC walls add their particles: the fluid is the tank's 632 and the

@@ -15,6 +15,7 @@
 //! boundary particles, whose densities are not a smooth continuation of the
 //! fluid's); h is the pair's hbar, c0 the sound speed at rho0.
 
+use crate::lanes::Lanes;
 use crate::rates::{Pair, PairData};
 
 /// The density-diffusion term of one pair, added to drho_i/dt.
@@ -25,8 +26,9 @@ use crate::rates::{Pair, PairData};
 /// (it is a density difference times factors symmetric in i and j): the pair
 /// loop computes `part` once per pair and gives j its negation.
 pub trait DensityDiffusion: Copy + Send + Sync {
-    /// The antisymmetric part of pair (i, j), kg/m^5 (times V_j: the rate).
-    fn part(&self, me: &PairData, o: &PairData, pair: &Pair) -> f64;
+    /// The antisymmetric part of pair (i, j), kg/m^5 (times V_j: the
+    /// rate), lane by lane ([`crate::lanes`]).
+    fn part<L: Lanes>(&self, me: &PairData<L>, o: &PairData<L>, pair: &Pair<L>) -> L;
     /// The rate of pair (i, j) from its part and V_j = m_j / rho_j (m^2),
     /// kg/(m^3 s).
     #[inline(always)]
@@ -46,8 +48,8 @@ pub struct NoDiffusion;
 
 impl DensityDiffusion for NoDiffusion {
     #[inline(always)]
-    fn part(&self, _me: &PairData, _o: &PairData, _pair: &Pair) -> f64 {
-        0.0
+    fn part<L: Lanes>(&self, _me: &PairData<L>, _o: &PairData<L>, _pair: &Pair<L>) -> L {
+        L::splat(0.0)
     }
     #[inline(always)]
     fn rate_of_part(&self, _part: f64, _vol_j: f64) -> f64 {
@@ -73,13 +75,13 @@ pub fn molteni_rate(delta_c0: f64, h: f64, rho_i: f64, rho_j: f64, f: f64, vol_j
 
 /// [`molteni_rate`] without its V_j, kg/m^5: antisymmetric in i and j.
 #[inline(always)]
-fn molteni_part(delta_c0: f64, h: f64, rho_i: f64, rho_j: f64, f: f64) -> f64 {
-    2.0 * delta_c0 * h * (rho_i - rho_j) * f
+fn molteni_part<L: Lanes>(delta_c0: f64, h: L, rho_i: L, rho_j: L, f: L) -> L {
+    L::splat(2.0 * delta_c0) * h * (rho_i - rho_j) * f
 }
 
 impl DensityDiffusion for Molteni {
     #[inline(always)]
-    fn part(&self, me: &PairData, o: &PairData, pair: &Pair) -> f64 {
+    fn part<L: Lanes>(&self, me: &PairData<L>, o: &PairData<L>, pair: &Pair<L>) -> L {
         molteni_part(self.delta_c0, pair.h, me.rho, o.rho, pair.f)
     }
 }
@@ -107,8 +109,8 @@ pub struct Fourtakas {
 /// over a kernel support (|y_ij| < 2h, B = rho0 c0^2 / 7). `gradient` is
 /// rho0 g / c0^2 in kg/m^4, `dy` = y_i - y_j in m.
 #[inline(always)]
-pub fn hydrostatic_density_difference(gradient: f64, dy: f64) -> f64 {
-    gradient * dy
+pub fn hydrostatic_density_difference<L: Lanes>(gradient: f64, dy: L) -> L {
+    L::splat(gradient) * dy
 }
 
 /// Fourtakas et al. (2019, Comput. Fluids 190, 346-361), for one pair:
@@ -132,13 +134,13 @@ pub fn fourtakas_rate(
 /// [`fourtakas_rate`] without its V_j, kg/m^5: antisymmetric in i and j
 /// (rho_h_ji changes sign with y_i - y_j).
 #[inline(always)]
-fn fourtakas_part(delta_c0: f64, h: f64, rho_i: f64, rho_j: f64, rho_h_ji: f64, f: f64) -> f64 {
-    -2.0 * delta_c0 * h * ((rho_j - rho_i) - rho_h_ji) * f
+fn fourtakas_part<L: Lanes>(delta_c0: f64, h: L, rho_i: L, rho_j: L, rho_h_ji: L, f: L) -> L {
+    L::splat(-2.0 * delta_c0) * h * ((rho_j - rho_i) - rho_h_ji) * f
 }
 
 impl DensityDiffusion for Fourtakas {
     #[inline(always)]
-    fn part(&self, me: &PairData, o: &PairData, pair: &Pair) -> f64 {
+    fn part<L: Lanes>(&self, me: &PairData<L>, o: &PairData<L>, pair: &Pair<L>) -> L {
         let rho_h = hydrostatic_density_difference(self.hydrostatic_gradient, pair.dy);
         fourtakas_part(self.delta_c0, pair.h, me.rho, o.rho, rho_h, pair.f)
     }

@@ -35,6 +35,7 @@ pub mod error;
 pub mod geometry;
 pub mod integrator;
 pub mod kernel;
+pub mod lanes;
 pub mod neighbours;
 pub mod output;
 pub mod particles;

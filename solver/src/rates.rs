@@ -34,46 +34,75 @@ use rayon::prelude::*;
 use crate::constants::GRAVITY;
 use crate::diffusion::{DensityDiffusion, NoDiffusion};
 use crate::kernel::Kernel;
+use crate::lanes::{self, Lanes, MAX_LANES};
 use crate::neighbours::{BLOCK, NeighbourList};
 use crate::viscosity::{ViscosityCoefficients, monaghan_viscosity};
 
 /// What the pair loop reads of each particle, packed so that a neighbour's
-/// data is one contiguous record (cache friendly in the inner loop).
+/// data is one contiguous record (cache friendly in the inner loop). With
+/// `L` other than f64 ([`crate::lanes`]), the records of several particles,
+/// one per lane, as the vector pair loop reads them.
 #[derive(Debug, Clone, Copy, Default)]
-pub struct PairData {
+pub struct PairData<L: Lanes = f64> {
     /// Position, m.
-    pub x: f64,
+    pub x: L,
     /// Position, m.
-    pub y: f64,
+    pub y: L,
     /// Velocity, m/s.
-    pub vx: f64,
+    pub vx: L,
     /// Velocity, m/s.
-    pub vy: f64,
+    pub vy: L,
     /// Smoothing length, m.
-    pub h: f64,
+    pub h: L,
     /// 1/h, 1/m.
-    pub inv_h: f64,
+    pub inv_h: L,
     /// Mass, kg/m.
-    pub m: f64,
+    pub m: L,
     /// Volume m/rho, m^2.
-    pub vol: f64,
+    pub vol: L,
     /// Density, kg/m^3.
-    pub rho: f64,
+    pub rho: L,
     /// Sound speed, m/s.
-    pub c: f64,
+    pub c: L,
     /// Pressure term factors: the pressure part of Eq. (15) for the pair
     /// (i, j) is `own_1(i) mate_1(j) + own_2(i) mate_2(j)` (see
     /// [`PressureSplit`]).
-    pub pressure_own_1: f64,
+    pub pressure_own_1: L,
     /// See `pressure_own_1`.
-    pub pressure_mate_1: f64,
+    pub pressure_mate_1: L,
     /// See `pressure_own_1`.
-    pub pressure_own_2: f64,
+    pub pressure_own_2: L,
     /// See `pressure_own_1`.
-    pub pressure_mate_2: f64,
+    pub pressure_mate_2: L,
     /// True for a fluid particle, false for a wall or gate particle
     /// (dynamic boundary particles).
-    pub fluid: bool,
+    pub fluid: L::Mask,
+}
+
+impl<L: Lanes> PairData<L> {
+    /// Lane l holds the record `of(l)` (fields the pass does not read are
+    /// loaded only if the compiler cannot see that).
+    #[inline(always)]
+    pub fn from_lanes<'a>(of: impl Fn(usize) -> &'a PairData) -> PairData<L> {
+        let field = |get: fn(&PairData) -> f64| L::from_fn(|l| get(of(l)));
+        PairData {
+            x: field(|d| d.x),
+            y: field(|d| d.y),
+            vx: field(|d| d.vx),
+            vy: field(|d| d.vy),
+            h: field(|d| d.h),
+            inv_h: field(|d| d.inv_h),
+            m: field(|d| d.m),
+            vol: field(|d| d.vol),
+            rho: field(|d| d.rho),
+            c: field(|d| d.c),
+            pressure_own_1: field(|d| d.pressure_own_1),
+            pressure_mate_1: field(|d| d.pressure_mate_1),
+            pressure_own_2: field(|d| d.pressure_own_2),
+            pressure_mate_2: field(|d| d.pressure_mate_2),
+            fluid: L::mask_from_fn(|l| of(l).fluid),
+        }
+    }
 }
 
 /// How the pressure term of Eq. (15) splits into per-particle factors, so
@@ -98,19 +127,20 @@ impl PressureSplit {
     }
 }
 
-/// The geometry of one pair (i, j) within the support.
+/// The geometry of one pair (i, j) within the support (of one pair per
+/// lane with `L` other than f64).
 #[derive(Debug, Clone, Copy)]
-pub struct Pair {
+pub struct Pair<L: Lanes = f64> {
     /// x_i - x_j, m.
-    pub dx: f64,
+    pub dx: L,
     /// y_i - y_j, m.
-    pub dy: f64,
+    pub dy: L,
     /// |x_ij|^2, m^2.
-    pub r2: f64,
+    pub r2: L,
     /// hbar_ij, m.
-    pub h: f64,
+    pub h: L,
     /// grad_i W_ij / x_ij, 1/m^4.
-    pub f: f64,
+    pub f: L,
 }
 
 /// The part of a pair's terms that both sides share (see the module doc),
@@ -128,21 +158,32 @@ pub struct SharedSlots {
 
 /// A shared part: fixed-size numbers the cache stores per slot.
 pub trait SharedPart: Copy + Default + Send + Sync {
+    /// The shared parts of one pair per lane ([`crate::lanes`]).
+    type Of<L: Lanes>: Copy;
     /// This width's vector of the cache.
     fn slots(store: &mut SharedSlots) -> &mut Vec<Self>;
+    /// The shared part of each lane (then zeros up to [`MAX_LANES`]).
+    fn lanes<L: Lanes>(of: &Self::Of<L>) -> [Self; MAX_LANES];
 }
 
-impl SharedPart for [f64; 2] {
-    fn slots(store: &mut SharedSlots) -> &mut Vec<Self> {
-        &mut store.two
-    }
+/// [`SharedPart`] for `N` numbers, stored in the cache's vector `$slots`.
+macro_rules! shared_part {
+    ($n:literal, $slots:ident) => {
+        impl SharedPart for [f64; $n] {
+            type Of<L: Lanes> = [L; $n];
+            fn slots(store: &mut SharedSlots) -> &mut Vec<Self> {
+                &mut store.$slots
+            }
+            #[inline(always)]
+            fn lanes<L: Lanes>(of: &[L; $n]) -> [Self; MAX_LANES] {
+                let columns = of.map(|x| x.to_array());
+                std::array::from_fn(|l| columns.map(|c| c[l]))
+            }
+        }
+    };
 }
-
-impl SharedPart for [f64; 3] {
-    fn slots(store: &mut SharedSlots) -> &mut Vec<Self> {
-        &mut store.three
-    }
-}
+shared_part!(2, two);
+shared_part!(3, three);
 
 /// What one pass of the pair loop adds up for each pair: the loop (cell
 /// walk, cut-off, kernel gradient) is written once in [`pair_sums`]; an
@@ -153,8 +194,19 @@ pub trait PairInteraction: Sync {
     /// What a pair's two sides share ([`Shared`] for one equation).
     type Shared: SharedPart;
     /// The part of pair (i, j) that (j, i) shares, from i's side: `me` is
-    /// i, `o` is j. Computed once per pair.
-    fn shared(&self, me: &PairData, o: &PairData, pair: &Pair) -> Self::Shared;
+    /// i, `o` is j. Computed once per pair, lane by lane
+    /// ([`crate::lanes`]): the one formula of the pass.
+    fn shared_lanes<L: Lanes>(
+        &self,
+        me: &PairData<L>,
+        o: &PairData<L>,
+        pair: &Pair<L>,
+    ) -> <Self::Shared as SharedPart>::Of<L>;
+    /// [`PairInteraction::shared_lanes`] of one pair.
+    #[inline(always)]
+    fn shared(&self, me: &PairData, o: &PairData, pair: &Pair) -> Self::Shared {
+        Self::Shared::lanes(&self.shared_lanes(me, o, pair))[0]
+    }
     /// `shared` of (i, j) as (j, i) has it: its antisymmetric entries
     /// negated (none by default).
     #[inline(always)]
@@ -210,7 +262,7 @@ pub struct DivergenceSums {
 /// m_j / rho_j) and of the velocity divergence of Eq. (17) (times m_j).
 /// `me` is i, `o` is j; `pair.f` = (dW/dr)/r, so grad_i W_ij = x_ij f.
 #[inline(always)]
-pub fn velocity_divergence_term(me: &PairData, o: &PairData, pair: &Pair) -> f64 {
+pub fn velocity_divergence_term<L: Lanes>(me: &PairData<L>, o: &PairData<L>, pair: &Pair<L>) -> L {
     ((me.vx - o.vx) * pair.dx + (me.vy - o.vy) * pair.dy) * pair.f
 }
 
@@ -229,11 +281,9 @@ impl<D: DensityDiffusion> PairInteraction for Continuity<D> {
     /// v_ij . grad_i W_ij (symmetric: both factors change sign) and the
     /// diffusion's part (antisymmetric).
     #[inline(always)]
-    fn shared(&self, me: &PairData, o: &PairData, pair: &Pair) -> Shared {
-        let diffusion = match me.fluid && o.fluid {
-            true => self.diffusion.part(me, o, pair),
-            false => 0.0,
-        };
+    fn shared_lanes<L: Lanes>(&self, me: &PairData<L>, o: &PairData<L>, pair: &Pair<L>) -> [L; 2] {
+        let fluid_pair = me.fluid & o.fluid;
+        let diffusion = L::select(fluid_pair, self.diffusion.part(me, o, pair), L::splat(0.0));
         [velocity_divergence_term(me, o, pair), diffusion]
     }
     #[inline(always)]
@@ -291,21 +341,22 @@ pub fn momentum_term(
 /// products summed in the other order; v_ij . x_ij and the means are
 /// symmetric).
 #[inline(always)]
-pub fn pressure_and_viscosity(
+pub fn pressure_and_viscosity<L: Lanes>(
     viscosity: ViscosityCoefficients,
-    me: &PairData,
-    o: &PairData,
-    pair: &Pair,
-) -> f64 {
+    me: &PairData<L>,
+    o: &PairData<L>,
+    pair: &Pair<L>,
+) -> L {
     let Pair { dx, dy, r2, h, .. } = *pair;
     let vr = (me.vx - o.vx) * dx + (me.vy - o.vy) * dy;
+    let half = L::splat(0.5);
     let pi = monaghan_viscosity(
         viscosity,
         vr,
         r2,
         h,
-        0.5 * (me.c + o.c),
-        0.5 * (me.rho + o.rho),
+        half * (me.c + o.c),
+        half * (me.rho + o.rho),
     );
     let pressure = me.pressure_own_1 * o.pressure_mate_1 + me.pressure_own_2 * o.pressure_mate_2;
     pressure + pi
@@ -325,8 +376,11 @@ impl PairInteraction for Momentum {
     type Sum = ForceSums;
     type Shared = Shared;
     #[inline(always)]
-    fn shared(&self, me: &PairData, o: &PairData, pair: &Pair) -> Shared {
-        [pressure_and_viscosity(self.viscosity, me, o, pair), 0.0]
+    fn shared_lanes<L: Lanes>(&self, me: &PairData<L>, o: &PairData<L>, pair: &Pair<L>) -> [L; 2] {
+        [
+            pressure_and_viscosity(self.viscosity, me, o, pair),
+            L::splat(0.0),
+        ]
     }
     #[inline(always)]
     fn add(&self, _: &PairData, o: &PairData, pair: &Pair, shared: Shared, s: &mut ForceSums) {
@@ -362,9 +416,9 @@ impl<D: DensityDiffusion> PairInteraction for ContinuityAndMomentum<D> {
     /// viscosity of Eq. (15).
     type Shared = [f64; 3];
     #[inline(always)]
-    fn shared(&self, me: &PairData, o: &PairData, pair: &Pair) -> [f64; 3] {
-        let [v_grad, diffusion] = self.continuity.shared(me, o, pair);
-        let [pressure_and_viscosity, _] = self.momentum.shared(me, o, pair);
+    fn shared_lanes<L: Lanes>(&self, me: &PairData<L>, o: &PairData<L>, pair: &Pair<L>) -> [L; 3] {
+        let [v_grad, diffusion] = self.continuity.shared_lanes(me, o, pair);
+        let [pressure_and_viscosity, _] = self.momentum.shared_lanes(me, o, pair);
         [v_grad, diffusion, pressure_and_viscosity]
     }
     #[inline(always)]
@@ -381,6 +435,25 @@ impl<D: DensityDiffusion> PairInteraction for ContinuityAndMomentum<D> {
             .add(me, o, pair, [v_grad, diffusion], &mut s.0);
         if me.fluid {
             self.momentum.add(me, o, pair, [pv, 0.0], &mut s.1);
+        }
+    }
+}
+
+/// How many pairs the loop evaluates at once ([`crate::lanes`]); the
+/// default is the widest this machine runs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Width {
+    /// One pair at a time (f64).
+    One,
+    /// Four at a time in AVX registers (a particle's last group padded).
+    Avx4,
+}
+
+impl Default for Width {
+    fn default() -> Width {
+        match lanes::avx_available() {
+            true => Width::Avx4,
+            false => Width::One,
         }
     }
 }
@@ -418,6 +491,8 @@ pub struct PairCache {
     /// left the support): only they are recorded again.
     changed: Vec<AtomicBool>,
     valid: bool,
+    /// Pairs evaluated at once (the same bits at every width).
+    width: Width,
 }
 
 impl Clone for PairCache {
@@ -434,6 +509,7 @@ impl Clone for PairCache {
             recorded_for: None,
             changed: Vec::new(),
             valid: self.valid,
+            width: self.width,
         }
     }
 }
@@ -464,6 +540,7 @@ pub fn pair_sums<K: Kernel, I: PairInteraction>(
     out: &mut [I::Sum],
     cache: &mut PairCache,
 ) {
+    let width = cache.width;
     let replay = cache.valid;
     let n = data.len();
     let slots = list.slots();
@@ -494,30 +571,20 @@ pub fn pair_sums<K: Kernel, I: PairInteraction>(
     let shared = I::Shared::slots(shared);
     let changed = &changed[..];
     // Each pair's shared part, from its lower index.
+    let pass = Pass {
+        kernel,
+        data,
+        interaction,
+        list,
+        changed,
+    };
     split_at_blocks(list, inside, n)
         .into_par_iter()
         .zip(split_at_blocks(list, f, n))
         .zip(split_at_blocks(list, shared, n))
         .enumerate()
         .for_each(|(b, ((inside, f), shared))| {
-            let base = list.offset(b * BLOCK);
-            for i in b * BLOCK..((b + 1) * BLOCK).min(n) {
-                let own = list.offset(i) - base..list.offset(i + 1) - base;
-                let (inside, f, shared) = (
-                    &mut inside[own.clone()],
-                    &mut f[own.clone()],
-                    &mut shared[own],
-                );
-                match replay {
-                    true => {
-                        replay_shared(data, interaction, i, list, inside, f, shared);
-                    }
-                    false => {
-                        let slots = (inside, f, shared);
-                        evaluate_shared(kernel, data, interaction, i, list, slots, changed);
-                    }
-                }
-            }
+            pass.shared_of_block(width, replay, b, (inside, f, shared));
         });
     // Each particle's sum over its pairs (recorded first when evaluating).
     let (inside, f, shared) = (&inside[..], &f[..], &shared[..]);
@@ -590,14 +657,14 @@ fn recorded<'a>(
 
 /// The geometry of pair (i, j) from i's side, with kernel factor `f`.
 #[inline(always)]
-fn pair_of(me: &PairData, o: &PairData, f: f64) -> Pair {
+fn pair_of<L: Lanes>(me: &PairData<L>, o: &PairData<L>, f: L) -> Pair<L> {
     let dx = me.x - o.x;
     let dy = me.y - o.y;
     Pair {
         dx,
         dy,
         r2: dx * dx + dy * dy,
-        h: 0.5 * (me.h + o.h),
+        h: L::splat(0.5) * (me.h + o.h),
         f,
     }
 }
@@ -606,64 +673,150 @@ fn pair_of(me: &PairData, o: &PairData, f: f64) -> Pair {
 /// within the support, kernel factor, shared part.
 type OwnSlots<'a, S> = (&'a mut [bool], &'a mut [f64], &'a mut [S]);
 
-/// Tests particle i's higher candidates j > i against the support (the
-/// lower ones are j's to test) and, for those within, records the kernel
-/// factor and the shared part. A pair that entered or left the support
-/// marks both its particles `changed`.
-#[inline]
-fn evaluate_shared<K: Kernel, I: PairInteraction>(
-    kernel: &K,
-    data: &[PairData],
-    interaction: &I,
-    i: usize,
-    list: &NeighbourList,
-    (inside, f, shared): OwnSlots<I::Shared>,
-    changed: &[AtomicBool],
-) {
-    let me = &data[i];
-    let support = kernel.support_factor();
-    let candidates = list.candidates(i);
-    for &k in list.upper(i) {
-        let (j, k) = (candidates[k as usize] as usize, k as usize);
-        let o = &data[j];
-        let mut pair = pair_of(me, o, 0.0);
-        let reach = support * pair.h;
-        let within = pair.r2 < reach * reach;
-        if within != inside[k] {
-            inside[k] = within;
-            changed[i].store(true, Ordering::Relaxed);
-            changed[j].store(true, Ordering::Relaxed);
-        }
-        if within {
-            // hbar = h_i exactly when h_j = h_i: the division is done once.
-            let inv_h = if o.h == me.h { me.inv_h } else { 1.0 / pair.h };
-            pair.f = kernel.gradient_factor_of_inverse(pair.r2.sqrt(), inv_h);
-            f[k] = pair.f;
-            shared[k] = interaction.shared(me, o, &pair);
-        }
-    }
+/// What the shared-part step of one pass reads.
+struct Pass<'a, K, I> {
+    kernel: &'a K,
+    data: &'a [PairData],
+    interaction: &'a I,
+    list: &'a NeighbourList,
+    /// Particles whose pairs changed (see [`PairCache`]).
+    changed: &'a [AtomicBool],
 }
 
-/// The shared parts of particle i's pairs with j > i: its upper
-/// candidates within the support; `inside`, `f` and `shared` are i's
-/// candidate range.
-#[inline]
-fn replay_shared<I: PairInteraction>(
-    data: &[PairData],
-    interaction: &I,
-    i: usize,
-    list: &NeighbourList,
-    inside: &[bool],
-    f: &[f64],
-    shared: &mut [I::Shared],
-) {
-    let me = &data[i];
-    let candidates = list.candidates(i);
-    for &k in list.upper(i) {
-        let k = k as usize;
-        if inside[k] {
-            let o = &data[candidates[k] as usize];
-            shared[k] = interaction.shared(me, o, &pair_of(me, o, f[k]));
+impl<K: Kernel, I: PairInteraction> Pass<'_, K, I> {
+    /// The shared parts of block b's pairs with `width` pairs at a time,
+    /// replayed or evaluated; `slots` are the block's candidate slots.
+    fn shared_of_block(&self, width: Width, replay: bool, b: usize, slots: OwnSlots<I::Shared>) {
+        match width {
+            #[cfg(target_arch = "x86_64")]
+            // SAFETY: the guard checks that this machine has AVX (the
+            // standard library caches the answer: one load a block).
+            Width::Avx4 if lanes::avx_available() => unsafe {
+                self.shared_of_block_avx(replay, b, slots)
+            },
+            _ => self.shared_of_block_in::<f64>(replay, b, slots),
+        }
+    }
+
+    /// [`Pass::shared_of_block_in`] in AVX lanes.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx")]
+    fn shared_of_block_avx(&self, replay: bool, b: usize, slots: OwnSlots<I::Shared>) {
+        self.shared_of_block_in::<lanes::F64x4>(replay, b, slots);
+    }
+
+    /// [`Pass::shared_of_block`] in lanes `L` (inlined into its caller, so
+    /// that the AVX one is compiled with the feature): each particle's
+    /// upper candidates `L::COUNT` at a time.
+    #[inline(always)]
+    fn shared_of_block_in<L: Lanes>(
+        &self,
+        replay: bool,
+        b: usize,
+        (inside, f, shared): OwnSlots<I::Shared>,
+    ) {
+        let (list, n) = (self.list, self.data.len());
+        let base = list.offset(b * BLOCK);
+        for i in b * BLOCK..((b + 1) * BLOCK).min(n) {
+            let own = list.offset(i) - base..list.offset(i + 1) - base;
+            let (inside, f, shared) = (
+                &mut inside[own.clone()],
+                &mut f[own.clone()],
+                &mut shared[own],
+            );
+            let me = PairData::<L>::from_lanes(|_| &self.data[i]);
+            for group in list.upper(i).chunks(L::COUNT) {
+                match replay {
+                    true => self.replay_group(i, &me, group, inside, f, &mut *shared),
+                    false => {
+                        let slots = (&mut *inside, &mut *f, &mut *shared);
+                        self.evaluate_group(i, &me, group, slots);
+                    }
+                }
+            }
+        }
+    }
+
+    /// The neighbours in slots `ks` (of i's range) one per lane, and i in
+    /// the lanes beyond them (a pair of i with itself, computed and
+    /// discarded: never stored).
+    #[inline(always)]
+    fn neighbours_of<L: Lanes>(&self, i: usize, ks: &[u32]) -> ([usize; MAX_LANES], PairData<L>) {
+        let candidates = self.list.candidates(i);
+        let mut js = [i; MAX_LANES];
+        for (j, &k) in js.iter_mut().zip(ks) {
+            *j = candidates[k as usize] as usize;
+        }
+        (js, PairData::<L>::from_lanes(|l| &self.data[js[l]]))
+    }
+
+    /// Tests the higher candidates j > i of particle i in slots `ks` (of
+    /// i's range, at most `L::COUNT`, one per lane; the lower ones are j's
+    /// to test) against the support and, for those within, records the
+    /// kernel factor and the shared part; `me` is i in every lane. A pair
+    /// that entered or left the support marks both its particles `changed`.
+    #[inline(always)]
+    fn evaluate_group<L: Lanes>(
+        &self,
+        i: usize,
+        me: &PairData<L>,
+        ks: &[u32],
+        (inside, f, shared): OwnSlots<I::Shared>,
+    ) {
+        let (js, o) = self.neighbours_of::<L>(i, ks);
+        let mut pair = pair_of(me, &o, L::splat(0.0));
+        let reach = L::splat(self.kernel.support_factor()) * pair.h;
+        let within = L::mask_bits(pair.r2.lt(reach * reach));
+        // hbar = h_i exactly when h_j = h_i: then 1/hbar is i's 1/h, and
+        // when every lane's is (always with a static h) there is no division
+        // (and, counted, a quarter fewer mispredicts than the bare select).
+        let same_h = o.h.equals(me.h);
+        let inv_h = match L::mask_bits(same_h) == L::ALL {
+            true => me.inv_h,
+            false => L::select(same_h, me.inv_h, L::splat(1.0) / pair.h),
+        };
+        pair.f = self.kernel.gradient_factor_lanes(pair.r2.sqrt(), inv_h);
+        let parts = I::Shared::lanes(&self.interaction.shared_lanes(me, &o, &pair));
+        let factors = pair.f.to_array();
+        for (l, &k) in ks.iter().enumerate() {
+            let (k, within) = (k as usize, within >> l & 1 == 1);
+            if within != inside[k] {
+                inside[k] = within;
+                self.changed[i].store(true, Ordering::Relaxed);
+                self.changed[js[l]].store(true, Ordering::Relaxed);
+            }
+            if within {
+                f[k] = factors[l];
+                shared[k] = parts[l];
+            }
+        }
+    }
+
+    /// The shared parts of particle i's pairs with j > i in slots `ks` (at
+    /// most `L::COUNT`, one per lane) from their recorded kernel factors.
+    /// Candidates outside the support are computed with their stale factor
+    /// and not stored: nearly every candidate is inside, and a fixed
+    /// grouping keeps the loop free of data-dependent branches.
+    #[inline(always)]
+    fn replay_group<L: Lanes>(
+        &self,
+        i: usize,
+        me: &PairData<L>,
+        ks: &[u32],
+        inside: &[bool],
+        f: &[f64],
+        shared: &mut [I::Shared],
+    ) {
+        let (_, o) = self.neighbours_of::<L>(i, ks);
+        let factor = L::from_fn(|l| ks.get(l).map_or(0.0, |&k| f[k as usize]));
+        let parts = self
+            .interaction
+            .shared_lanes(me, &o, &pair_of(me, &o, factor));
+        let parts = I::Shared::lanes(&parts);
+        for (l, &k) in ks.iter().enumerate() {
+            if inside[k as usize] {
+                shared[k as usize] = parts[l];
+            }
         }
     }
 }
@@ -867,12 +1020,11 @@ mod tests {
             .collect()
     }
 
-    /// Replaying the recorded pairs gives the bits of an evaluation for both
-    /// interactions, on a jittered lattice with wall particles below it; and
-    /// either gives the bits of every pair evaluated from both sides (the
-    /// shared parts, the mirrored diffusion included, lose nothing).
-    #[test]
-    fn a_replay_gives_the_bits_of_an_evaluation() {
+    /// A jittered lattice of fluid with three rows of wall particles below
+    /// it, velocities and densities jittered; with `varied_h` every third
+    /// particle has a 10 % larger h (pairs of unequal h). Returns its
+    /// neighbour list and pair data.
+    fn jittered_lattice(varied_h: bool) -> (NeighbourList, Vec<PairData>) {
         let mut p = Particles::default();
         let mut uniform = crate::test_support::uniform(99);
         let mut jitter = || (uniform() - 0.5) * 0.2 * D0;
@@ -883,11 +1035,16 @@ mod tests {
                     (col as f64 + 0.5) * D0 + jitter(),
                     (row as f64 + 0.5) * D0 + jitter(),
                 ];
-                p.push(which, at, 1000.0 + jitter(), H, 0.1);
+                let h = if varied_h && (row + col) % 3 == 0 {
+                    1.1 * H
+                } else {
+                    H
+                };
+                p.push(which, at, 1000.0 + jitter(), h, 0.1);
             }
         }
         let mut grid = CellGrid::default();
-        grid.rebuild(&mut p, 2.0 * H + 0.1 * D0);
+        grid.rebuild(&mut p, 2.2 * H + 0.1 * D0);
         let mut list = NeighbourList::default();
         list.build(&grid, &p, 2.0, 0.1 * D0);
         let data: Vec<PairData> = (0..p.len())
@@ -909,6 +1066,77 @@ mod tests {
                 fluid: p.kind[i] == kind::FLUID,
             })
             .collect();
+        (list, data)
+    }
+
+    /// The AVX pass (four pairs at a time) gives the bits of the one-lane
+    /// pass, evaluating and replaying, for both kernels, every interaction
+    /// and diffusion model, pairs of unequal h and wall particles.
+    #[test]
+    fn four_lanes_give_the_bits_of_one() {
+        if Width::default() != Width::Avx4 {
+            eprintln!("no AVX on this machine: only the one-lane pass runs");
+            return;
+        }
+        fn same<K: Kernel, I: PairInteraction>(kernel: &K, interaction: &I)
+        where
+            I::Sum: std::fmt::Debug,
+        {
+            let (list, data) = jittered_lattice(true);
+            let mut sums = [vec![I::Sum::default(); data.len()], vec![]];
+            sums[1] = sums[0].clone();
+            for (sums, width) in sums.iter_mut().zip([Width::One, Width::Avx4]) {
+                let mut cache = PairCache {
+                    width,
+                    ..PairCache::default()
+                };
+                pair_sums(kernel, &list, &data, interaction, sums, &mut cache);
+                let evaluated = format!("{sums:?}");
+                pair_sums(kernel, &list, &data, interaction, sums, &mut cache);
+                assert_eq!(evaluated, format!("{sums:?}"), "replay at {width:?}");
+            }
+            // Debug prints every f64 exactly (and -0.0 apart from 0.0).
+            assert_eq!(format!("{:?}", sums[0]), format!("{:?}", sums[1]));
+        }
+        fn every_interaction<K: Kernel + Copy>(kernel: K) {
+            let momentum = Momentum {
+                viscosity: ViscosityCoefficients {
+                    linear: 0.1,
+                    quadratic: 1.0,
+                },
+            };
+            let fourtakas = crate::diffusion::Fourtakas {
+                delta_c0: 1.2,
+                hydrostatic_gradient: 0.68,
+            };
+            let molteni = crate::diffusion::Molteni { delta_c0: 1.2 };
+            same(&kernel, &momentum);
+            same(&kernel, &Continuity::<NoDiffusion>::default());
+            same(
+                &kernel,
+                &Continuity {
+                    diffusion: fourtakas,
+                },
+            );
+            let both = ContinuityAndMomentum {
+                continuity: Continuity { diffusion: molteni },
+                momentum,
+            };
+            same(&kernel, &both);
+            same(&kernel, &crate::shepard::Shepard { kernel });
+        }
+        every_interaction(CubicSpline);
+        every_interaction(crate::kernel::WendlandC2);
+    }
+
+    /// Replaying the recorded pairs gives the bits of an evaluation for both
+    /// interactions, on a jittered lattice with wall particles below it; and
+    /// either gives the bits of every pair evaluated from both sides (the
+    /// shared parts, the mirrored diffusion included, lose nothing).
+    #[test]
+    fn a_replay_gives_the_bits_of_an_evaluation() {
+        let (list, data) = jittered_lattice(false);
+        let n = data.len();
         let momentum = Momentum {
             viscosity: ViscosityCoefficients {
                 linear: 0.1,
@@ -916,7 +1144,6 @@ mod tests {
             },
         };
         let continuity = Continuity::<NoDiffusion>::default();
-        let n = p.len();
         let (mut evaluated, mut replayed) = (vec![ForceSums::default(); n], vec![]);
         let mut cache = PairCache::default();
         pair_sums(

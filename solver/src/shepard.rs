@@ -5,6 +5,7 @@
 //! (Colagrossi and Landrini 2003; Panizzo 2004; Gomez-Gesteira et al.).
 
 use crate::kernel::Kernel;
+use crate::lanes::Lanes;
 use crate::rates::{Pair, PairData, PairInteraction, Shared};
 
 /// The two kernel sums of the Shepard filter, over the neighbours j != i.
@@ -29,8 +30,11 @@ impl<K: Kernel> PairInteraction for Shepard<K> {
     type Shared = Shared;
     /// W_ij (symmetric).
     #[inline(always)]
-    fn shared(&self, _me: &PairData, _o: &PairData, pair: &Pair) -> Shared {
-        [self.kernel.value(pair.r2.sqrt(), pair.h), 0.0]
+    fn shared_lanes<L: Lanes>(&self, _: &PairData<L>, _: &PairData<L>, pair: &Pair<L>) -> [L; 2] {
+        [
+            self.kernel.value_lanes(pair.r2.sqrt(), pair.h),
+            L::splat(0.0),
+        ]
     }
     #[inline(always)]
     fn add(&self, _: &PairData, o: &PairData, _: &Pair, [w, _]: Shared, s: &mut ShepardSums) {

@@ -2,6 +2,7 @@
 //! the case's (q1, q2) as its two coefficients.
 
 use crate::config::{CaseConfig, QConvention};
+use crate::lanes::Lanes;
 
 /// eta^2 / hbar^2 of Eq. (14): keeps the denominator away from zero.
 pub const ETA2_OVER_H2: f64 = 0.01;
@@ -61,21 +62,21 @@ impl ViscosityCoefficients {
 ///
 /// `vr` = v_ij . r_ij (m^2/s), `r2` = |r_ij|^2 (m^2), `h` = hbar_ij (m),
 /// `c` = cbar_ij (m/s), `rho` = rhobar_ij (kg/m^3). Zero for separating
-/// pairs (vr >= 0): the viscosity only resists approach.
+/// pairs (vr >= 0): the viscosity only resists approach. Lane by lane
+/// ([`crate::lanes`]; `f64` for one pair).
 #[inline(always)]
-pub fn monaghan_viscosity(
+pub fn monaghan_viscosity<L: Lanes>(
     k: ViscosityCoefficients,
-    vr: f64,
-    r2: f64,
-    h: f64,
-    c: f64,
-    rho: f64,
-) -> f64 {
-    if vr >= 0.0 {
-        return 0.0;
-    }
-    let phi = h * vr / (r2 + ETA2_OVER_H2 * h * h);
-    (-k.linear * c * phi + k.quadratic * phi * phi) / rho
+    vr: L,
+    r2: L,
+    h: L,
+    c: L,
+    rho: L,
+) -> L {
+    let s = L::splat;
+    let phi = h * vr / (r2 + s(ETA2_OVER_H2) * h * h);
+    let pi = (s(-k.linear) * c * phi + s(k.quadratic) * phi * phi) / rho;
+    L::select(vr.ge(s(0.0)), s(0.0), pi)
 }
 
 #[cfg(test)]

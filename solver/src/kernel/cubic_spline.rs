@@ -1,6 +1,7 @@
 //! The cubic B-spline kernel, Eq. (4)-(5), normalised in 2D.
 
 use super::Kernel;
+use crate::lanes::Lanes;
 use std::f64::consts::PI;
 
 /// Normalisation of the 2D cubic spline, C_2D = 10 / (7 pi).
@@ -15,30 +16,35 @@ pub const C_2D: f64 = 10.0 / (7.0 * PI);
 #[derive(Debug, Clone, Copy, Default)]
 pub struct CubicSpline;
 
+/// The piece of a function of q on [0, 1), on [1, 2) and beyond (zero).
+#[inline(always)]
+fn piecewise<L: Lanes>(q: L, inner: L, outer: L) -> L {
+    let zero = L::splat(0.0);
+    L::select(
+        q.lt(L::splat(1.0)),
+        inner,
+        L::select(q.lt(L::splat(2.0)), outer, zero),
+    )
+}
+
 /// theta(R) of Eq. (5) without the constant C.
 #[inline(always)]
-fn theta(q: f64) -> f64 {
-    if q < 1.0 {
-        1.0 - 1.5 * q * q + 0.75 * q * q * q
-    } else if q < 2.0 {
-        let t = 2.0 - q;
-        0.25 * t * t * t
-    } else {
-        0.0
-    }
+fn theta<L: Lanes>(q: L) -> L {
+    let s = L::splat;
+    let t = s(2.0) - q;
+    piecewise(
+        q,
+        s(1.0) - s(1.5) * q * q + s(0.75) * q * q * q,
+        s(0.25) * t * t * t,
+    )
 }
 
 /// theta'(R) / R, finite at R = 0 (it tends to -3).
 #[inline(always)]
-fn theta_prime_over_q(q: f64) -> f64 {
-    if q < 1.0 {
-        -3.0 + 2.25 * q
-    } else if q < 2.0 {
-        let t = 2.0 - q;
-        -0.75 * t * t / q
-    } else {
-        0.0
-    }
+fn theta_prime_over_q<L: Lanes>(q: L) -> L {
+    let s = L::splat;
+    let t = s(2.0) - q;
+    piecewise(q, s(-3.0) + s(2.25) * q, s(-0.75) * t * t / q)
 }
 
 impl Kernel for CubicSpline {
@@ -49,7 +55,7 @@ impl Kernel for CubicSpline {
     /// W(r, h) = C_2D / h^2 theta(r/h), Eq. (4)-(5); 1/m^2.
     #[inline(always)]
     fn value(&self, r: f64, h: f64) -> f64 {
-        C_2D / (h * h) * theta(r / h)
+        self.value_lanes(r, h)
     }
 
     /// dW/dr = C_2D / h^3 theta'(r/h), the A_ij of Eq. (3); 1/m^3.
@@ -59,12 +65,23 @@ impl Kernel for CubicSpline {
         C_2D / (h * h * h) * theta_prime_over_q(q) * q
     }
 
-    /// (dW/dr)/r = C_2D / h^4 theta'(q)/q; 1/m^4. No division on the
-    /// inner branch, one on the outer: this is the pair loop's hot spot.
+    /// (dW/dr)/r = C_2D / h^4 theta'(q)/q; 1/m^4, from 1/h: the pair
+    /// loop's hot spot (both pieces are computed and one selected, so the
+    /// outer piece's division is done for every pair).
     #[inline(always)]
     fn gradient_factor_of_inverse(&self, r: f64, inv_h: f64) -> f64 {
+        self.gradient_factor_lanes(r, inv_h)
+    }
+
+    #[inline(always)]
+    fn value_lanes<L: Lanes>(&self, r: L, h: L) -> L {
+        L::splat(C_2D) / (h * h) * theta(r / h)
+    }
+
+    #[inline(always)]
+    fn gradient_factor_lanes<L: Lanes>(&self, r: L, inv_h: L) -> L {
         let inv_h2 = inv_h * inv_h;
-        C_2D * inv_h2 * inv_h2 * theta_prime_over_q(r * inv_h)
+        L::splat(C_2D) * inv_h2 * inv_h2 * theta_prime_over_q(r * inv_h)
     }
 }
 

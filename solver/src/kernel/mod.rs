@@ -7,6 +7,8 @@
 mod cubic_spline;
 mod wendland_c2;
 
+use crate::lanes::Lanes;
+
 pub use cubic_spline::CubicSpline;
 pub use wendland_c2::WendlandC2;
 
@@ -29,6 +31,16 @@ pub trait Kernel: Send + Sync {
     /// reuses a particle's 1/h when both of a pair share h (always with a
     /// static h), saving a division per pair.
     fn gradient_factor_of_inverse(&self, r: f64, inv_h: f64) -> f64;
+    /// [`Kernel::value`] lane by lane ([`crate::lanes`]): the one formula
+    /// of W, which `value` evaluates with one lane.
+    fn value_lanes<L: Lanes>(&self, r: L, h: L) -> L
+    where
+        Self: Sized;
+    /// [`Kernel::gradient_factor_of_inverse`] lane by lane: the one formula
+    /// of the gradient factor.
+    fn gradient_factor_lanes<L: Lanes>(&self, r: L, inv_h: L) -> L
+    where
+        Self: Sized;
     /// grad_i W_ij for x_ij = x_i - x_j, 1/m^3.
     fn gradient(&self, dx: f64, dy: f64, h: f64) -> [f64; 2] {
         let f = self.gradient_factor(dx.hypot(dy), h);

@@ -1,6 +1,7 @@
 //! The Wendland C2 kernel in 2D (Wendland 1995; Dehnen and Aly 2012), beyond the paper.
 
 use super::Kernel;
+use crate::lanes::Lanes;
 use std::f64::consts::PI;
 
 /// Normalisation of the 2D Wendland C2 kernel, alpha_D h^2 = 7 / (4 pi):
@@ -22,13 +23,7 @@ impl Kernel for WendlandC2 {
     /// W(r, h) = 7/(4 pi h^2) (1 - q/2)^4 (2q + 1), q = r/h; 1/m^2.
     #[inline(always)]
     fn value(&self, r: f64, h: f64) -> f64 {
-        let q = r / h;
-        if q >= 2.0 {
-            return 0.0;
-        }
-        let t = 1.0 - 0.5 * q;
-        let t2 = t * t;
-        ALPHA_2D / (h * h) * t2 * t2 * (2.0 * q + 1.0)
+        self.value_lanes(r, h)
     }
 
     /// dW/dr = -5 alpha_D q (1 - q/2)^3 / h (d/dq of (1 - q/2)^4 (2q + 1)
@@ -42,13 +37,27 @@ impl Kernel for WendlandC2 {
     /// 1/m^4. Finite at r = 0 with no division by r.
     #[inline(always)]
     fn gradient_factor_of_inverse(&self, r: f64, inv_h: f64) -> f64 {
+        self.gradient_factor_lanes(r, inv_h)
+    }
+
+    #[inline(always)]
+    fn value_lanes<L: Lanes>(&self, r: L, h: L) -> L {
+        let s = L::splat;
+        let q = r / h;
+        let t = s(1.0) - s(0.5) * q;
+        let t2 = t * t;
+        let w = s(ALPHA_2D) / (h * h) * t2 * t2 * (s(2.0) * q + s(1.0));
+        L::select(q.ge(s(2.0)), s(0.0), w)
+    }
+
+    #[inline(always)]
+    fn gradient_factor_lanes<L: Lanes>(&self, r: L, inv_h: L) -> L {
+        let s = L::splat;
         let q = r * inv_h;
-        if q >= 2.0 {
-            return 0.0;
-        }
-        let t = 1.0 - 0.5 * q;
+        let t = s(1.0) - s(0.5) * q;
         let inv_h2 = inv_h * inv_h;
-        -5.0 * ALPHA_2D * inv_h2 * inv_h2 * t * t * t
+        let f = s(-5.0 * ALPHA_2D) * inv_h2 * inv_h2 * t * t * t;
+        L::select(q.ge(s(2.0)), s(0.0), f)
     }
 }
 
