@@ -113,7 +113,8 @@ pub const BLOCK: usize = 128;
 
 /// A Verlet neighbour list: for each particle, the particles that were
 /// within the pair support plus a `skin` when it was built, in the fixed
-/// walk order of [`CellGrid::neighbour_rows`] (compressed rows: the
+/// walk order of [`CellGrid::neighbour_rows`], which is ascending index
+/// order (a grid row has at least three cells) (compressed rows: the
 /// candidates of particle i are `j[start[i]..start[i + 1]]`).
 ///
 /// Why: at the physical c0 a particle moves about 1e-3 d0 per step, so the
@@ -216,7 +217,6 @@ impl NeighbourList {
         // Wall-wall pairs add nothing to any sum (a wall particle's density
         // follows its fluid neighbours only, and walls are not accelerated):
         // leaving them out saves their kernel evaluations.
-        let interacts = |i: usize, k: usize| kind[i] == FLUID || kind[k] == FLUID;
         let blocks: Vec<(Vec<u32>, Vec<u32>)> = (0..n.div_ceil(BLOCK))
             .into_par_iter()
             .map(|b| {
@@ -225,16 +225,33 @@ impl NeighbourList {
                 let mut js = Vec::with_capacity(range.len() * 32);
                 for i in range {
                     let before = js.len();
-                    for row in grid.neighbour_rows(i) {
-                        for k in row {
-                            let (dx, dy) = (x[i] - x[k], y[i] - y[k]);
-                            let reach = support * 0.5 * (h[i] + h[k]) + skin;
-                            if k != i && dx * dx + dy * dy < reach * reach && interacts(i, k) {
-                                js.push(k as u32);
-                            }
+                    let rows = grid.neighbour_rows(i);
+                    // Every particle of the rows is written at the list's end,
+                    // which advances past it when it is a candidate: about
+                    // half are, and a branch on it mispredicted (counted:
+                    // 3.9 of the modern case's 15 M mispredicts).
+                    js.resize(before + rows.iter().map(|r| r.len()).sum::<usize>(), 0);
+                    let out = &mut js[before..];
+                    let (xi, yi, hi, fluid_i) = (x[i], y[i], h[i], kind[i] == FLUID);
+                    let mut found = 0;
+                    for row in rows {
+                        let first = row.start;
+                        let (xs, ys) = (&x[row.clone()], &y[row.clone()]);
+                        let (hs, kinds) = (&h[row.clone()], &kind[row]);
+                        let cells = xs.iter().zip(ys).zip(hs).zip(kinds).enumerate();
+                        for (k, (((&xk, &yk), &hk), &kind_k)) in cells {
+                            let k = first + k;
+                            let (dx, dy) = (xi - xk, yi - yk);
+                            let reach = support * 0.5 * (hi + hk) + skin;
+                            out[found] = k as u32;
+                            let close = dx * dx + dy * dy < reach * reach;
+                            // Wall-wall pairs are left out (see above).
+                            found += usize::from((k != i) & close & (fluid_i | (kind_k == FLUID)));
                         }
                     }
-                    counts.push((js.len() - before) as u32);
+                    let end = before + found;
+                    js.truncate(end);
+                    counts.push((end - before) as u32);
                 }
                 (counts, js)
             })
@@ -279,10 +296,12 @@ impl NeighbourList {
                     let row_upper = &mut upper[mates.len()..];
                     let mut count = 0;
                     for (k, &j) in self.candidates(i).iter().enumerate() {
+                        // Rows are in ascending index order (the walk's three
+                        // ranges are), and the test of `build` is symmetric in
+                        // i and j bit for bit: i is in j's row.
                         let row = self.candidates(j as usize);
-                        let at = row.iter().position(|&k| k as usize == i);
-                        // The test of `build` is symmetric in i and j bit for bit.
-                        let at = at.expect("neighbour list rows are symmetric");
+                        let at = row.binary_search(&(i as u32));
+                        let at = at.expect("neighbour list rows are symmetric and sorted");
                         mates.push((self.offset(j as usize) + at) as u32);
                         if j as usize > i {
                             row_upper[count] = k as u32;
@@ -412,6 +431,10 @@ mod tests {
         let mut uppers = 0;
         for i in 0..p.len() {
             let row = list.candidates(i);
+            assert!(
+                row.windows(2).all(|w| w[0] < w[1]),
+                "row {i} is not ascending"
+            );
             let expected: Vec<u32> = (0..row.len() as u32)
                 .filter(|&k| row[k as usize] as usize > i)
                 .collect();

@@ -727,7 +727,7 @@ impl<K: Kernel, I: PairInteraction> Pass<'_, K, I> {
             let me = PairData::<L>::from_lanes(|_| &self.data[i]);
             for group in list.upper(i).chunks(L::COUNT) {
                 match replay {
-                    true => self.replay_group(i, &me, group, inside, f, &mut *shared),
+                    true => self.replay_group(i, &me, group, f, &mut *shared),
                     false => {
                         let slots = (&mut *inside, &mut *f, &mut *shared);
                         self.evaluate_group(i, &me, group, slots);
@@ -737,23 +737,19 @@ impl<K: Kernel, I: PairInteraction> Pass<'_, K, I> {
         }
     }
 
-    /// The neighbours in slots `ks` (of i's range) one per lane, and i in
-    /// the lanes beyond them (a pair of i with itself, computed and
-    /// discarded: never stored).
+    /// The neighbours in slots `ks` (of i's range, `lane_slots`) one per
+    /// lane.
     #[inline(always)]
-    fn neighbours_of<L: Lanes>(&self, i: usize, ks: &[u32]) -> ([usize; MAX_LANES], PairData<L>) {
+    fn neighbours_of<L: Lanes>(&self, i: usize, ks: &[usize; MAX_LANES]) -> PairData<L> {
         let candidates = self.list.candidates(i);
-        let mut js = [i; MAX_LANES];
-        for (j, &k) in js.iter_mut().zip(ks) {
-            *j = candidates[k as usize] as usize;
-        }
-        (js, PairData::<L>::from_lanes(|l| &self.data[js[l]]))
+        PairData::<L>::from_lanes(|l| &self.data[candidates[ks[l]] as usize])
     }
 
     /// Tests the higher candidates j > i of particle i in slots `ks` (of
     /// i's range, at most `L::COUNT`, one per lane; the lower ones are j's
-    /// to test) against the support and, for those within, records the
-    /// kernel factor and the shared part; `me` is i in every lane. A pair
+    /// to test) against the support and records, for every one, whether it
+    /// is within, its kernel factor and its shared part (those of a
+    /// candidate outside are never read); `me` is i in every lane. A pair
     /// that entered or left the support marks both its particles `changed`.
     #[inline(always)]
     fn evaluate_group<L: Lanes>(
@@ -763,7 +759,8 @@ impl<K: Kernel, I: PairInteraction> Pass<'_, K, I> {
         ks: &[u32],
         (inside, f, shared): OwnSlots<I::Shared>,
     ) {
-        let (js, o) = self.neighbours_of::<L>(i, ks);
+        let ks = lane_slots(ks);
+        let o = self.neighbours_of::<L>(i, &ks);
         let mut pair = pair_of(me, &o, L::splat(0.0));
         let reach = L::splat(self.kernel.support_factor()) * pair.h;
         let within = L::mask_bits(pair.r2.lt(reach * reach));
@@ -778,47 +775,54 @@ impl<K: Kernel, I: PairInteraction> Pass<'_, K, I> {
         pair.f = self.kernel.gradient_factor_lanes(pair.r2.sqrt(), inv_h);
         let parts = I::Shared::lanes(&self.interaction.shared_lanes(me, &o, &pair));
         let factors = pair.f.to_array();
-        for (l, &k) in ks.iter().enumerate() {
-            let (k, within) = (k as usize, within >> l & 1 == 1);
+        for (l, &k) in ks.iter().enumerate().take(L::COUNT) {
+            let within = within >> l & 1 == 1;
             if within != inside[k] {
                 inside[k] = within;
                 self.changed[i].store(true, Ordering::Relaxed);
-                self.changed[js[l]].store(true, Ordering::Relaxed);
+                let j = self.list.candidates(i)[k] as usize;
+                self.changed[j].store(true, Ordering::Relaxed);
             }
-            if within {
-                f[k] = factors[l];
-                shared[k] = parts[l];
-            }
+            (f[k], shared[k]) = (factors[l], parts[l]);
         }
     }
 
     /// The shared parts of particle i's pairs with j > i in slots `ks` (at
     /// most `L::COUNT`, one per lane) from their recorded kernel factors.
-    /// Candidates outside the support are computed with their stale factor
-    /// and not stored: nearly every candidate is inside, and a fixed
-    /// grouping keeps the loop free of data-dependent branches.
+    /// Candidates outside the support are computed with their factor (that
+    /// of their evaluation, never read): nearly every candidate is inside,
+    /// and a fixed grouping keeps the loop free of data-dependent branches.
     #[inline(always)]
     fn replay_group<L: Lanes>(
         &self,
         i: usize,
         me: &PairData<L>,
         ks: &[u32],
-        inside: &[bool],
         f: &[f64],
         shared: &mut [I::Shared],
     ) {
-        let (_, o) = self.neighbours_of::<L>(i, ks);
-        let factor = L::from_fn(|l| ks.get(l).map_or(0.0, |&k| f[k as usize]));
+        let ks = lane_slots(ks);
+        let o = self.neighbours_of::<L>(i, &ks);
+        let factor = L::from_fn(|l| f[ks[l]]);
         let parts = self
             .interaction
             .shared_lanes(me, &o, &pair_of(me, &o, factor));
         let parts = I::Shared::lanes(&parts);
-        for (l, &k) in ks.iter().enumerate() {
-            if inside[k as usize] {
-                shared[k as usize] = parts[l];
-            }
+        for (l, &k) in ks.iter().enumerate().take(L::COUNT) {
+            shared[k] = parts[l];
         }
     }
+}
+
+/// The slots of a group of `ks.len()` (1 to `MAX_LANES`) candidates one per
+/// lane, the last one repeated in the lanes beyond them: a full group of
+/// lanes whose extra lanes compute and store the last candidate's values
+/// again (the same bits), so that the lane loops have one trip count and
+/// no branch on the group's size.
+#[inline(always)]
+fn lane_slots(ks: &[u32]) -> [usize; MAX_LANES] {
+    let last = ks.len() - 1;
+    std::array::from_fn(|l| ks[l.min(last)] as usize)
 }
 
 /// Records particle i's pairs within the support, in candidate order, in

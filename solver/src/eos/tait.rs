@@ -37,10 +37,28 @@ impl Tait {
 #[inline]
 fn power(x: f64, e: f64) -> f64 {
     if e == e.trunc() && e.abs() <= 16.0 {
-        x.powi(e as i32)
+        let n = whole_power(x, e.abs() as u32);
+        if e < 0.0 { 1.0 / n } else { n }
     } else {
         x.powf(e)
     }
+}
+
+/// x^n for n <= 31 by square-and-multiply over n's five low bits, the
+/// products of `f64::powi` (the compiler's `__powidf2`: the factors x^(2^k)
+/// of n's set bits, lowest first, each multiplied in as it is squared) with
+/// a select in place of its branch on each bit: those mispredicted, the
+/// exponents 7 and 3 alternating particle by particle (counted: 1.7 of the
+/// modern case's 12 M mispredicts).
+#[inline]
+fn whole_power(x: f64, n: u32) -> f64 {
+    let (mut product, mut factor) = (1.0, x);
+    for bit in 0..5 {
+        let times = product * factor;
+        product = if n >> bit & 1 == 1 { times } else { product };
+        factor *= factor;
+    }
+    product
 }
 
 impl EquationOfState for Tait {
@@ -61,6 +79,28 @@ impl EquationOfState for Tait {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The square-and-multiply gives `powi`'s bits for every whole exponent
+    /// the EOS takes (the run-time `__powidf2`), over densities near rho0
+    /// and far from it.
+    #[test]
+    fn whole_powers_are_the_bits_of_powi() {
+        let mut next = crate::test_support::uniform(2026);
+        for _ in 0..2000 {
+            let x = 0.5 + 1.5 * next();
+            for e in -16..=16 {
+                // An exponent the compiler cannot see, as the EOS's: with a
+                // constant one it multiplies in an order of its own.
+                let expected = x.powi(std::hint::black_box(e));
+                let got = power(x, f64::from(e));
+                assert_eq!(
+                    got.to_bits(),
+                    expected.to_bits(),
+                    "{x}^{e}: {got} != {expected}"
+                );
+            }
+        }
+    }
 
     /// rho0 = 1000, c0 = 10: B = 1000 * 100 / 7 = 14285.714285714286 Pa.
     /// P = B ((1 + mu)^7 - 1), evaluated in exact rationals
