@@ -601,7 +601,7 @@ pub fn pair_sums<K: Kernel, I: PairInteraction>(
                     // At a new list every particle is recorded; else only those
                     // whose pairs changed (their records are what a new
                     // recording would write).
-                    if changed[i].swap(false, Ordering::Relaxed) || all_new {
+                    if take_flag(&changed[i]) || all_new {
                         let own = list.offset(i) - base..list.offset(i + 1) - base;
                         let (js, slots) = (&mut js[own.clone()], &mut slots[own]);
                         *count = record_pairs(list, inside, i, js, slots);
@@ -618,6 +618,19 @@ pub fn pair_sums<K: Kernel, I: PairInteraction>(
         }
     });
     *valid = true;
+}
+
+/// The flag's value, cleared: a load, and a store only when it was set
+/// (nearly never), where a swap is a locked exchange for every particle of
+/// every evaluation. Each particle's flag is taken by the one thread that
+/// records it, after the evaluation that set it has joined.
+#[inline(always)]
+fn take_flag(flag: &AtomicBool) -> bool {
+    let set = flag.load(Ordering::Relaxed);
+    if set {
+        flag.store(false, Ordering::Relaxed);
+    }
+    set
 }
 
 /// `slots` split at block boundaries: block b holds the slots of particles

@@ -443,10 +443,17 @@ impl Simulation {
             .enumerate()
             .with_min_len(MODEL_MIN_LEN)
             .for_each(|(i, (d, eos_rho))| {
-                let rho = p.rho[i];
+                let (rho, h, m) = (p.rho[i], p.h[i], p.m[i]);
                 (d.x, d.y, d.vx, d.vy) = (p.x[i], p.y[i], p.vx[i], p.vy[i]);
-                (d.h, d.inv_h) = (p.h[i], 1.0 / p.h[i]);
-                (d.m, d.vol, d.rho) = (p.m[i], p.m[i] / rho, rho);
+                // The quotients again only where their operands changed
+                // (the same bits; h is static in most cases, and rho
+                // changes once a step while the record is packed twice).
+                if d.h.to_bits() != h.to_bits() {
+                    (d.h, d.inv_h) = (h, 1.0 / h);
+                }
+                if (d.m.to_bits(), d.rho.to_bits()) != (m.to_bits(), rho.to_bits()) {
+                    (d.m, d.vol, d.rho) = (m, m / rho, rho);
+                }
                 d.fluid = p.kind[i] == kind::FLUID;
                 if with_pressure && eos_rho.to_bits() != rho.to_bits() {
                     d.c = eos.sound_speed(rho);
