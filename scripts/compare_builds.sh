@@ -25,7 +25,11 @@ for run in $(seq "$runs"); do
         for build in old new; do
             bin="${!build}"
             rm -rf "$work/out"
-            if [ "$case" = physical ]; then args=("${physical[@]}"); else args=("${modern[@]}"); fi
+            case "$case" in
+                physical) args=("${physical[@]}") ;;
+                modern) args=("${modern[@]}") ;;
+                *) echo "unknown case '$case' (physical or modern)" >&2; exit 2 ;;
+            esac
             printf '%s %s run %s: ' "$case" "$build" "$run"
             { time RAYON_NUM_THREADS=1 "$bin" run "${args[@]}" --out "$work/out" > /dev/null 2>&1; } 2>&1
         done

@@ -53,6 +53,9 @@ impl CellGrid {
         self.y0 = ymin - 1.5 * cell_size;
         self.ncx = ((xmax - self.x0) * self.inv_cell) as usize + 2;
         self.ncy = ((ymax - self.y0) * self.inv_cell) as usize + 2;
+        // The 3 x 3 rows are ascending and disjoint (NeighbourList's rows
+        // are sorted) only with at least three cells a row.
+        debug_assert!(self.ncx >= 3, "{} cells a row", self.ncx);
         let ncells = self.ncx * self.ncy;
 
         let (x0, y0, inv, ncx) = (self.x0, self.y0, self.inv_cell, self.ncx);
@@ -114,8 +117,8 @@ pub const BLOCK: usize = 128;
 /// A Verlet neighbour list: for each particle, the particles that were
 /// within the pair support plus a `skin` when it was built, in the fixed
 /// walk order of [`CellGrid::neighbour_rows`], which is ascending index
-/// order (a grid row has at least three cells) (compressed rows: the
-/// candidates of particle i are `j[start[i]..start[i + 1]]`).
+/// order since a grid row has at least three cells. Compressed rows: the
+/// candidates of particle i are `j[start[i]..start[i + 1]]`.
 ///
 /// Why: at the physical c0 a particle moves about 1e-3 d0 per step, so the
 /// cell sort and the 3 x 3 cell walk (about 52 candidates for 19 pairs) can

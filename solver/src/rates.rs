@@ -508,7 +508,8 @@ impl Clone for PairCache {
             count: self.count.clone(),
             recorded_for: None,
             changed: Vec::new(),
-            valid: self.valid,
+            // Records again means evaluates again: a replay needs this build's records.
+            valid: false,
             width: self.width,
         }
     }
@@ -762,7 +763,7 @@ impl<K: Kernel, I: PairInteraction> Pass<'_, K, I> {
     /// i's range, at most `L::COUNT`, one per lane; the lower ones are j's
     /// to test) against the support and records, for every one, whether it
     /// is within, its kernel factor and its shared part (those of a
-    /// candidate outside are never read); `me` is i in every lane. A pair
+    /// candidate outside are never gathered); `me` is i in every lane. A pair
     /// that entered or left the support marks both its particles `changed`.
     #[inline(always)]
     fn evaluate_group<L: Lanes>(
@@ -803,7 +804,7 @@ impl<K: Kernel, I: PairInteraction> Pass<'_, K, I> {
     /// The shared parts of particle i's pairs with j > i in slots `ks` (at
     /// most `L::COUNT`, one per lane) from their recorded kernel factors.
     /// Candidates outside the support are computed with their factor (that
-    /// of their evaluation, never read): nearly every candidate is inside,
+    /// of their evaluation; their shared parts are never gathered): nearly every candidate is inside,
     /// and a fixed grouping keeps the loop free of data-dependent branches.
     #[inline(always)]
     fn replay_group<L: Lanes>(
@@ -834,6 +835,7 @@ impl<K: Kernel, I: PairInteraction> Pass<'_, K, I> {
 /// no branch on the group's size.
 #[inline(always)]
 fn lane_slots(ks: &[u32]) -> [usize; MAX_LANES] {
+    debug_assert!(!ks.is_empty(), "an empty group of candidates");
     let last = ks.len() - 1;
     std::array::from_fn(|l| ks[l.min(last)] as usize)
 }
@@ -1277,5 +1279,17 @@ mod tests {
             pairs(&evaluated),
             "no pair crossed the support"
         );
+        // And the replay of the moved positions, which computes the
+        // candidates outside with the factors their evaluation stored.
+        let mut replayed = vec![ForceSums::default(); n];
+        pair_sums(
+            &CubicSpline,
+            &list,
+            &moved,
+            &momentum,
+            &mut replayed,
+            &mut cache,
+        );
+        assert_eq!(replayed, fresh);
     }
 }

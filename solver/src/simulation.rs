@@ -130,6 +130,10 @@ pub struct Simulation {
     neighbours: NeighbourList,
     /// Skin of the list, m.
     skin: f64,
+    /// The pair loop's record of each particle ([`Simulation::pack`]). Its
+    /// quotients always belong to its own fields (inv_h = 1/h, vol =
+    /// m/rho), whichever particle last wrote it: pack recomputes them only
+    /// where h, or m and rho, differ from the particle's.
     data: Vec<PairData>,
     /// The density each particle's EOS terms in `data` were computed for
     /// (NaN: none yet).
@@ -152,6 +156,26 @@ pub struct Simulation {
     steps: u64,
     counters: Counters,
 }
+
+/// A record no particle has written: NaN operands, which differ from every
+/// particle's, so that the first pack computes every quotient.
+const UNPACKED: PairData = PairData {
+    x: 0.0,
+    y: 0.0,
+    vx: 0.0,
+    vy: 0.0,
+    h: f64::NAN,
+    inv_h: f64::NAN,
+    m: f64::NAN,
+    vol: f64::NAN,
+    rho: f64::NAN,
+    c: 0.0,
+    pressure_own_1: 0.0,
+    pressure_mate_1: 0.0,
+    pressure_own_2: 0.0,
+    pressure_mate_2: 0.0,
+    fluid: false,
+};
 
 impl Simulation {
     /// Sets up a case on a geometry: the lattice ([`Geometry::lattice`]: each
@@ -245,7 +269,7 @@ impl Simulation {
             cell_size: support * smoothing.h_max() + skin,
             neighbours: NeighbourList::default(),
             skin,
-            data: vec![PairData::default(); n],
+            data: vec![UNPACKED; n],
             eos_rho: vec![f64::NAN; n],
             divergence: vec![DivergenceSums::default(); n],
             forces: vec![ForceSums::default(); n],

@@ -52,6 +52,7 @@ fn power(x: f64, e: f64) -> f64 {
 /// modern case's 12 M mispredicts).
 #[inline]
 fn whole_power(x: f64, n: u32) -> f64 {
+    debug_assert!(n < 32, "x^{n}: five bits only");
     let (mut product, mut factor) = (1.0, x);
     for bit in 0..5 {
         let times = product * factor;
@@ -89,8 +90,8 @@ mod tests {
         for _ in 0..2000 {
             let x = 0.5 + 1.5 * next();
             for e in -16..=16 {
-                // An exponent the compiler cannot see, as the EOS's: with a
-                // constant one it multiplies in an order of its own.
+                // An exponent the compiler cannot see, as the EOS's (the
+                // run-time __powidf2, not a constant's expansion).
                 let expected = x.powi(std::hint::black_box(e));
                 let got = power(x, f64::from(e));
                 assert_eq!(
