@@ -803,9 +803,10 @@ impl<K: Kernel, I: PairInteraction> Pass<'_, K, I> {
 
     /// The shared parts of particle i's pairs with j > i in slots `ks` (at
     /// most `L::COUNT`, one per lane) from their recorded kernel factors.
-    /// Candidates outside the support are computed with their factor (that
-    /// of their evaluation; their shared parts are never gathered): nearly every candidate is inside,
-    /// and a fixed grouping keeps the loop free of data-dependent branches.
+    /// Candidates outside the support are computed with the factor of
+    /// their evaluation (their shared parts are never gathered): nearly
+    /// every candidate is inside, and a fixed grouping keeps the loop free
+    /// of data-dependent branches.
     #[inline(always)]
     fn replay_group<L: Lanes>(
         &self,
