@@ -157,26 +157,6 @@ pub struct Simulation {
     counters: Counters,
 }
 
-/// A record no particle has written: NaN operands, which differ from every
-/// particle's, so that the first pack computes every quotient.
-const UNPACKED: PairData = PairData {
-    x: 0.0,
-    y: 0.0,
-    vx: 0.0,
-    vy: 0.0,
-    h: f64::NAN,
-    inv_h: f64::NAN,
-    m: f64::NAN,
-    vol: f64::NAN,
-    rho: f64::NAN,
-    c: 0.0,
-    pressure_own_1: 0.0,
-    pressure_mate_1: 0.0,
-    pressure_own_2: 0.0,
-    pressure_mate_2: 0.0,
-    fluid: false,
-};
-
 impl Simulation {
     /// Sets up a case on a geometry: the lattice ([`Geometry::lattice`]: each
     /// block's water, to half a particle), hydrostatic densities (each
@@ -269,7 +249,17 @@ impl Simulation {
             cell_size: support * smoothing.h_max() + skin,
             neighbours: NeighbourList::default(),
             skin,
-            data: vec![UNPACKED; n],
+            // No particle's operands (NaN h, m, rho): the first pack
+            // computes every quotient.
+            data: vec![
+                PairData {
+                    h: f64::NAN,
+                    m: f64::NAN,
+                    rho: f64::NAN,
+                    ..PairData::default()
+                };
+                n
+            ],
             eos_rho: vec![f64::NAN; n],
             divergence: vec![DivergenceSums::default(); n],
             forces: vec![ForceSums::default(); n],
