@@ -9,6 +9,7 @@
 //! range needs a bounds check.
 
 use std::ops::Range;
+use std::sync::atomic::{AtomicU64, Ordering};
 
 use rayon::prelude::*;
 
@@ -114,6 +115,12 @@ impl CellGrid {
 /// bench 1.27x faster, the same bytes).
 pub const BLOCK: usize = 128;
 
+/// List builds so far in this process, over all lists: a build's number
+/// ([`NeighbourList::generation`]) names it alone, so the pair cache, which
+/// trusts the slots it recorded for a build, never replays them over
+/// another list's build of the same count.
+static BUILDS: AtomicU64 = AtomicU64::new(0);
+
 /// A Verlet neighbour list: for each particle, the particles that were
 /// within the pair support plus a `skin` when it was built, in the fixed
 /// walk order of [`CellGrid::neighbour_rows`], which is ascending index
@@ -140,7 +147,8 @@ pub struct NeighbourList {
     upper: Vec<u32>,
     /// Candidates j > i of each particle i.
     upper_count: Vec<u32>,
-    /// Builds so far: a cache of per-slot data is valid for one build.
+    /// Which build this is, unique in the process (see [`BUILDS`]): a
+    /// cache of per-slot data is valid for one build.
     generation: u64,
     x_ref: Vec<f64>,
     y_ref: Vec<f64>,
@@ -153,6 +161,12 @@ impl NeighbourList {
     #[inline]
     pub fn candidates(&self, i: usize) -> &[u32] {
         &self.j[self.start[i] as usize..self.start[i + 1] as usize]
+    }
+
+    /// The candidate in slot `slot` of the flat slot arrays.
+    #[inline]
+    pub fn candidate(&self, slot: usize) -> usize {
+        self.j[slot] as usize
     }
 
     /// Offset of particle i's first candidate in the flat slot arrays.
@@ -274,12 +288,18 @@ impl NeighbourList {
         self.y_ref.clone_from(y);
         self.h_ref.clone_from(h);
         self.skin = skin;
-        self.generation += 1;
+        self.generation = BUILDS.fetch_add(1, Ordering::Relaxed) + 1;
     }
 
-    /// Which build the list is (it changes with every build).
+    /// Which build the list is: it changes with every build and no two
+    /// lists' builds share it (a copy of a list shares its build's).
     pub fn generation(&self) -> u64 {
         self.generation
+    }
+
+    /// How many particles the list was built for.
+    pub fn particles(&self) -> usize {
+        self.start.len().saturating_sub(1)
     }
 }
 

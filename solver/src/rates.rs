@@ -449,6 +449,16 @@ pub(crate) enum Width {
     Avx4,
 }
 
+impl Width {
+    /// Pairs per group of the pair loop.
+    fn lanes(self) -> usize {
+        match self {
+            Width::One => 1,
+            Width::Avx4 => 4,
+        }
+    }
+}
+
 impl Default for Width {
     fn default() -> Width {
         match lanes::avx_available() {
@@ -485,6 +495,9 @@ pub struct PairCache {
     pair_slot: Vec<u32>,
     /// Pairs per particle.
     count: Vec<u32>,
+    /// The list's upper pairs in groups of [`Width::lanes`], for the list
+    /// build the pairs were recorded for.
+    groups: Groups,
     /// The list build the pairs were recorded for.
     recorded_for: Option<u64>,
     /// Particles whose pairs changed at this evaluation (a pair entered or
@@ -506,6 +519,7 @@ impl Clone for PairCache {
             pair_j: self.pair_j.clone(),
             pair_slot: self.pair_slot.clone(),
             count: self.count.clone(),
+            groups: self.groups.clone(),
             recorded_for: None,
             changed: Vec::new(),
             // Records again means evaluates again: a replay needs this build's records.
@@ -523,6 +537,52 @@ impl PairCache {
     /// True when a replay is possible.
     pub fn is_valid(&self) -> bool {
         self.valid
+    }
+}
+
+/// `LANES` upper pairs (i, j > i) of one particle i, evaluated together:
+/// their slots in the list's flat arrays, the last one repeated in the
+/// lanes beyond i's last pair (see [`lane_slots`]).
+#[derive(Debug, Clone, Copy, Default)]
+struct Group {
+    i: u32,
+    slots: [u32; MAX_LANES],
+}
+
+/// Every particle's upper pairs in groups, block after block: one flat loop
+/// over a block's groups rather than a loop over each particle's, whose
+/// exit (after two or three groups) mispredicted about once a particle
+/// (cachegrind: 3.3 M of the physical case's 9.1 M) and kept the
+/// processor from overlapping one particle's divisions with the next's.
+#[derive(Debug, Clone, Default)]
+struct Groups {
+    groups: Vec<Group>,
+    /// Block b's groups are `groups[start[b]..start[b + 1]]`.
+    start: Vec<u32>,
+}
+
+impl Groups {
+    /// The groups of `list`'s upper pairs for `lanes` pairs at a time.
+    fn build(&mut self, list: &NeighbourList, lanes: usize) {
+        let n = list.particles();
+        self.groups.clear();
+        self.start.clear();
+        self.start.push(0);
+        for b in 0..n.div_ceil(BLOCK) {
+            for i in b * BLOCK..((b + 1) * BLOCK).min(n) {
+                let first = list.offset(i) as u32;
+                for ks in list.upper(i).chunks(lanes) {
+                    let slots = lane_slots(ks).map(|k| first + k as u32);
+                    self.groups.push(Group { i: i as u32, slots });
+                }
+            }
+            self.start.push(self.groups.len() as u32);
+        }
+    }
+
+    /// Block b's groups.
+    fn of_block(&self, b: usize) -> &[Group] {
+        &self.groups[self.start[b] as usize..self.start[b + 1] as usize]
     }
 }
 
@@ -554,9 +614,19 @@ pub fn pair_sums<K: Kernel, I: PairInteraction>(
     cache.changed.resize_with(n, AtomicBool::default);
     // Records are for one list build: a new build records every particle.
     let all_new = cache.recorded_for != Some(list.generation());
-    debug_assert!(!(replay && all_new), "a replay over another list's pairs");
+    // The gather trusts the recorded slots (see `gather`): they must be
+    // this build's, over these particles.
+    assert!(!(replay && all_new), "a replay over another list's pairs");
+    assert_eq!(
+        n,
+        list.particles(),
+        "pair data for another list's particles"
+    );
     if !replay {
         cache.recorded_for = Some(list.generation());
+    }
+    if all_new {
+        cache.groups.build(list, width.lanes());
     }
     let PairCache {
         inside,
@@ -567,6 +637,7 @@ pub fn pair_sums<K: Kernel, I: PairInteraction>(
         count,
         changed,
         valid,
+        groups,
         ..
     } = cache;
     let shared = I::Shared::slots(shared);
@@ -578,6 +649,7 @@ pub fn pair_sums<K: Kernel, I: PairInteraction>(
         interaction,
         list,
         changed,
+        groups,
     };
     split_at_blocks(list, inside, n)
         .into_par_iter()
@@ -695,6 +767,8 @@ struct Pass<'a, K, I> {
     list: &'a NeighbourList,
     /// Particles whose pairs changed (see [`PairCache`]).
     changed: &'a [AtomicBool],
+    /// The list's upper pairs in groups of the pass's width.
+    groups: &'a Groups,
 }
 
 impl<K: Kernel, I: PairInteraction> Pass<'_, K, I> {
@@ -708,7 +782,10 @@ impl<K: Kernel, I: PairInteraction> Pass<'_, K, I> {
             Width::Avx4 if lanes::avx_available() => unsafe {
                 self.shared_of_block_avx(replay, b, slots)
             },
-            _ => self.shared_of_block_in::<f64>(replay, b, slots),
+            // Width::default() never picks AVX lanes where they are absent,
+            // and the tests ask for them only where they are present.
+            Width::Avx4 => unreachable!("AVX lanes on a machine without AVX"),
+            Width::One => self.shared_of_block_in::<f64>(replay, b, slots),
         }
     }
 
@@ -720,8 +797,8 @@ impl<K: Kernel, I: PairInteraction> Pass<'_, K, I> {
     }
 
     /// [`Pass::shared_of_block`] in lanes `L` (inlined into its caller, so
-    /// that the AVX one is compiled with the feature): each particle's
-    /// upper candidates `L::COUNT` at a time.
+    /// that the AVX one is compiled with the feature): the block's groups
+    /// of `L::COUNT` upper pairs.
     #[inline(always)]
     fn shared_of_block_in<L: Lanes>(
         &self,
@@ -729,52 +806,43 @@ impl<K: Kernel, I: PairInteraction> Pass<'_, K, I> {
         b: usize,
         (inside, f, shared): OwnSlots<I::Shared>,
     ) {
-        let (list, n) = (self.list, self.data.len());
-        let base = list.offset(b * BLOCK);
-        for i in b * BLOCK..((b + 1) * BLOCK).min(n) {
-            let own = list.offset(i) - base..list.offset(i + 1) - base;
-            let (inside, f, shared) = (
-                &mut inside[own.clone()],
-                &mut f[own.clone()],
-                &mut shared[own],
-            );
-            let me = PairData::<L>::from_lanes(|_| &self.data[i]);
-            for group in list.upper(i).chunks(L::COUNT) {
-                match replay {
-                    true => self.replay_group(i, &me, group, f, &mut *shared),
-                    false => {
-                        let slots = (&mut *inside, &mut *f, &mut *shared);
-                        self.evaluate_group(i, &me, group, slots);
-                    }
-                }
-            }
+        let base = self.list.offset(b * BLOCK);
+        let groups = self.groups.of_block(b);
+        // i's record in every lane, loaded again for each group: a branch
+        // on a new i would mispredict as the particle loop's exit did.
+        let me = |g: &Group| PairData::<L>::from_lanes(|_| &self.data[g.i as usize]);
+        match replay {
+            true => groups.iter().for_each(|g| {
+                self.replay_group(&me(g), g, base, f, &mut *shared);
+            }),
+            false => groups.iter().for_each(|g| {
+                let slots = (&mut *inside, &mut *f, &mut *shared);
+                self.evaluate_group(&me(g), g, base, slots);
+            }),
         }
     }
 
-    /// The neighbours in slots `ks` (of i's range, `lane_slots`) one per
-    /// lane.
+    /// Group g's neighbours, one per lane.
     #[inline(always)]
-    fn neighbours_of<L: Lanes>(&self, i: usize, ks: &[usize; MAX_LANES]) -> PairData<L> {
-        let candidates = self.list.candidates(i);
-        PairData::<L>::from_lanes(|l| &self.data[candidates[ks[l]] as usize])
+    fn neighbours_of<L: Lanes>(&self, g: &Group) -> PairData<L> {
+        PairData::<L>::from_lanes(|l| &self.data[self.list.candidate(g.slots[l] as usize)])
     }
 
-    /// Tests the higher candidates j > i of particle i in slots `ks` (of
-    /// i's range, at most `L::COUNT`, one per lane; the lower ones are j's
-    /// to test) against the support and records, for every one, whether it
-    /// is within, its kernel factor and its shared part (those of a
-    /// candidate outside are never gathered); `me` is i in every lane. A pair
-    /// that entered or left the support marks both its particles `changed`.
+    /// Tests group g's pairs (i, j > i) (the lower ones are j's to test)
+    /// against the support and records, for every one, whether it is
+    /// within, its kernel factor and its shared part (those of a candidate
+    /// outside are never gathered) in the block's slots (the block's first
+    /// slot is `base`); `me` is i in every lane. A pair that entered or left
+    /// the support marks both its particles `changed`.
     #[inline(always)]
     fn evaluate_group<L: Lanes>(
         &self,
-        i: usize,
         me: &PairData<L>,
-        ks: &[u32],
+        g: &Group,
+        base: usize,
         (inside, f, shared): OwnSlots<I::Shared>,
     ) {
-        let ks = lane_slots(ks);
-        let o = self.neighbours_of::<L>(i, &ks);
+        let o = self.neighbours_of::<L>(g);
         let mut pair = pair_of(me, &o, L::splat(0.0));
         let reach = L::splat(self.kernel.support_factor()) * pair.h;
         let within = L::mask_bits(pair.r2.lt(reach * reach));
@@ -789,35 +857,36 @@ impl<K: Kernel, I: PairInteraction> Pass<'_, K, I> {
         pair.f = self.kernel.gradient_factor_lanes(pair.r2.sqrt(), inv_h);
         let parts = I::Shared::lanes(&self.interaction.shared_lanes(me, &o, &pair));
         let factors = pair.f.to_array();
-        for (l, &k) in ks.iter().enumerate().take(L::COUNT) {
+        for (l, &slot) in g.slots.iter().enumerate().take(L::COUNT) {
+            let (slot, k) = (slot as usize, slot as usize - base);
             let within = within >> l & 1 == 1;
             if within != inside[k] {
                 inside[k] = within;
-                self.changed[i].store(true, Ordering::Relaxed);
-                let j = self.list.candidates(i)[k] as usize;
+                self.changed[g.i as usize].store(true, Ordering::Relaxed);
+                let j = self.list.candidate(slot);
                 self.changed[j].store(true, Ordering::Relaxed);
             }
             (f[k], shared[k]) = (factors[l], parts[l]);
         }
     }
 
-    /// The shared parts of particle i's pairs with j > i in slots `ks` (at
-    /// most `L::COUNT`, one per lane) from their recorded kernel factors.
-    /// Candidates outside the support are computed with the factor of
-    /// their evaluation (their shared parts are never gathered): nearly
-    /// every candidate is inside, and a fixed grouping keeps the loop free
-    /// of data-dependent branches.
+    /// The shared parts of group g's pairs from their recorded kernel
+    /// factors, into the block's slots (the first is `base`). Candidates
+    /// outside the support are computed with the factor of their
+    /// evaluation (their shared parts are never gathered): nearly every
+    /// candidate is inside, and a fixed grouping keeps the loop free of
+    /// data-dependent branches.
     #[inline(always)]
     fn replay_group<L: Lanes>(
         &self,
-        i: usize,
         me: &PairData<L>,
-        ks: &[u32],
+        g: &Group,
+        base: usize,
         f: &[f64],
         shared: &mut [I::Shared],
     ) {
-        let ks = lane_slots(ks);
-        let o = self.neighbours_of::<L>(i, &ks);
+        let ks = g.slots.map(|slot| slot as usize - base);
+        let o = self.neighbours_of::<L>(g);
         let factor = L::from_fn(|l| f[ks[l]]);
         let parts = self
             .interaction
@@ -861,6 +930,12 @@ fn record_pairs(
             list.mate(first + k)
         };
         if inside[slot] {
+            // What the gather's unchecked reads rely on: checked here, where
+            // a pair is recorded (rarely), not at every read.
+            assert!(
+                (j as usize) < list.particles() && slot < list.slots(),
+                "a candidate outside the list"
+            );
             (js[n], slots[n]) = (j, slot as u32);
             n += 1;
         }
@@ -885,16 +960,27 @@ fn gather<I: PairInteraction>(
         return s;
     }
     for (j, slot) in pairs {
-        let o = &data[j];
-        // One index for both sides: with two, each with its own bounds
-        // check, the compiler keeps a (mispredicted) branch on j > i even
-        // where the mirror is the identity.
-        let part = shared[slot];
+        // SAFETY: `pairs` are i's recorded pairs, each checked at its
+        // recording (`record_pairs`) to have j < list.particles() and slot
+        // < list.slots(); `pair_sums` records for the list build it is given
+        // (a replay over another build panics; build numbers are unique),
+        // asserts data.len() == list.particles() and sizes `f` and `shared`
+        // to list.slots(). Three bounds checks a pair were a quarter of the
+        // gather's instructions. One index for both sides: with two, the
+        // compiler keeps a (mispredicted) branch on j > i even where the
+        // mirror is the identity.
+        let (o, part, factor) = unsafe {
+            (
+                data.get_unchecked(j),
+                *shared.get_unchecked(slot),
+                *f.get_unchecked(slot),
+            )
+        };
         let part = match j > i {
             true => part,
             false => interaction.mirror(part),
         };
-        interaction.add(me, o, &pair_of(me, o, f[slot]), part, &mut s);
+        interaction.add(me, o, &pair_of(me, o, factor), part, &mut s);
     }
     s
 }
