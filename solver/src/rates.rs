@@ -541,12 +541,16 @@ impl PairCache {
 }
 
 /// `LANES` upper pairs (i, j > i) of one particle i, evaluated together:
-/// their slots in the list's flat arrays, the last one repeated in the
-/// lanes beyond i's last pair (see [`lane_slots`]).
+/// their neighbours j and their slots in the block's per-slot arrays, the
+/// last pair repeated in the lanes beyond i's last (see [`lane_slots`]).
+/// Checked in range when the groups are built ([`Groups::build`]), so that
+/// the pass reads and writes them unchecked.
 #[derive(Debug, Clone, Copy, Default)]
 struct Group {
     i: u32,
-    slots: [u32; MAX_LANES],
+    j: [u32; MAX_LANES],
+    /// Slots counted from the block's first.
+    k: [u32; MAX_LANES],
 }
 
 /// Every particle's upper pairs in groups, block after block: one flat loop
@@ -569,11 +573,25 @@ impl Groups {
         self.start.clear();
         self.start.push(0);
         for b in 0..n.div_ceil(BLOCK) {
+            let base = list.offset(b * BLOCK);
             for i in b * BLOCK..((b + 1) * BLOCK).min(n) {
-                let first = list.offset(i) as u32;
+                let row = list.offset(i)..list.offset(i + 1);
                 for ks in list.upper(i).chunks(lanes) {
-                    let slots = lane_slots(ks).map(|k| first + k as u32);
-                    self.groups.push(Group { i: i as u32, slots });
+                    let slots = lane_slots(ks).map(|k| row.start + k);
+                    // What the pass's unchecked accesses rely on (once per
+                    // list build): each slot in i's row, so in block b's
+                    // slots, and each neighbour a particle of the list.
+                    assert!(
+                        slots
+                            .iter()
+                            .all(|&s| row.contains(&s) && list.candidate(s) < n),
+                        "an upper candidate outside the list"
+                    );
+                    self.groups.push(Group {
+                        i: i as u32,
+                        j: slots.map(|s| list.candidate(s) as u32),
+                        k: slots.map(|s| (s - base) as u32),
+                    });
                 }
             }
             self.start.push(self.groups.len() as u32);
@@ -647,7 +665,6 @@ pub fn pair_sums<K: Kernel, I: PairInteraction>(
         kernel,
         data,
         interaction,
-        list,
         changed,
         groups,
     };
@@ -764,7 +781,6 @@ struct Pass<'a, K, I> {
     kernel: &'a K,
     data: &'a [PairData],
     interaction: &'a I,
-    list: &'a NeighbourList,
     /// Particles whose pairs changed (see [`PairCache`]).
     changed: &'a [AtomicBool],
     /// The list's upper pairs in groups of the pass's width.
@@ -806,18 +822,17 @@ impl<K: Kernel, I: PairInteraction> Pass<'_, K, I> {
         b: usize,
         (inside, f, shared): OwnSlots<I::Shared>,
     ) {
-        let base = self.list.offset(b * BLOCK);
         let groups = self.groups.of_block(b);
         // i's record in every lane, loaded again for each group: a branch
         // on a new i would mispredict as the particle loop's exit did.
         let me = |g: &Group| PairData::<L>::from_lanes(|_| &self.data[g.i as usize]);
         match replay {
             true => groups.iter().for_each(|g| {
-                self.replay_group(&me(g), g, base, f, &mut *shared);
+                self.replay_group(&me(g), g, f, &mut *shared);
             }),
             false => groups.iter().for_each(|g| {
                 let slots = (&mut *inside, &mut *f, &mut *shared);
-                self.evaluate_group(&me(g), g, base, slots);
+                self.evaluate_group(&me(g), g, slots);
             }),
         }
     }
@@ -825,21 +840,22 @@ impl<K: Kernel, I: PairInteraction> Pass<'_, K, I> {
     /// Group g's neighbours, one per lane.
     #[inline(always)]
     fn neighbours_of<L: Lanes>(&self, g: &Group) -> PairData<L> {
-        PairData::<L>::from_lanes(|l| &self.data[self.list.candidate(g.slots[l] as usize)])
+        // SAFETY: g.j[l] < list.particles() (checked at `Groups::build` for
+        // this list build) == data.len() (asserted by `pair_sums`).
+        PairData::<L>::from_lanes(|l| unsafe { self.data.get_unchecked(g.j[l] as usize) })
     }
 
     /// Tests group g's pairs (i, j > i) (the lower ones are j's to test)
     /// against the support and records, for every one, whether it is
     /// within, its kernel factor and its shared part (those of a candidate
-    /// outside are never gathered) in the block's slots (the block's first
-    /// slot is `base`); `me` is i in every lane. A pair that entered or left
+    /// outside are never gathered) in the block's slots; `me` is i in every
+    /// lane. A pair that entered or left
     /// the support marks both its particles `changed`.
     #[inline(always)]
     fn evaluate_group<L: Lanes>(
         &self,
         me: &PairData<L>,
         g: &Group,
-        base: usize,
         (inside, f, shared): OwnSlots<I::Shared>,
     ) {
         let o = self.neighbours_of::<L>(g);
@@ -857,21 +873,26 @@ impl<K: Kernel, I: PairInteraction> Pass<'_, K, I> {
         pair.f = self.kernel.gradient_factor_lanes(pair.r2.sqrt(), inv_h);
         let parts = I::Shared::lanes(&self.interaction.shared_lanes(me, &o, &pair));
         let factors = pair.f.to_array();
-        for (l, &slot) in g.slots.iter().enumerate().take(L::COUNT) {
-            let (slot, k) = (slot as usize, slot as usize - base);
+        for l in 0..L::COUNT {
+            let k = g.k[l] as usize;
             let within = within >> l & 1 == 1;
-            if within != inside[k] {
-                inside[k] = within;
+            // SAFETY: k is in the block's slots (checked at `Groups::build`;
+            // the block's slices are its slots, `split_at_blocks`).
+            let inside = unsafe { inside.get_unchecked_mut(k) };
+            if within != *inside {
+                *inside = within;
                 self.changed[g.i as usize].store(true, Ordering::Relaxed);
-                let j = self.list.candidate(slot);
-                self.changed[j].store(true, Ordering::Relaxed);
+                self.changed[g.j[l] as usize].store(true, Ordering::Relaxed);
             }
-            (f[k], shared[k]) = (factors[l], parts[l]);
+            // SAFETY: as for `inside`.
+            unsafe {
+                (*f.get_unchecked_mut(k), *shared.get_unchecked_mut(k)) = (factors[l], parts[l])
+            };
         }
     }
 
     /// The shared parts of group g's pairs from their recorded kernel
-    /// factors, into the block's slots (the first is `base`). Candidates
+    /// factors, into the block's slots. Candidates
     /// outside the support are computed with the factor of their
     /// evaluation (their shared parts are never gathered): nearly every
     /// candidate is inside, and a fixed grouping keeps the loop free of
@@ -881,19 +902,19 @@ impl<K: Kernel, I: PairInteraction> Pass<'_, K, I> {
         &self,
         me: &PairData<L>,
         g: &Group,
-        base: usize,
         f: &[f64],
         shared: &mut [I::Shared],
     ) {
-        let ks = g.slots.map(|slot| slot as usize - base);
         let o = self.neighbours_of::<L>(g);
-        let factor = L::from_fn(|l| f[ks[l]]);
+        // SAFETY (here and below): g.k[l] is in the block's slots (checked
+        // at `Groups::build`; the block's slices are its slots).
+        let factor = L::from_fn(|l| unsafe { *f.get_unchecked(g.k[l] as usize) });
         let parts = self
             .interaction
             .shared_lanes(me, &o, &pair_of(me, &o, factor));
         let parts = I::Shared::lanes(&parts);
-        for (l, &k) in ks.iter().enumerate().take(L::COUNT) {
-            shared[k] = parts[l];
+        for (l, part) in parts.into_iter().enumerate().take(L::COUNT) {
+            unsafe { *shared.get_unchecked_mut(g.k[l] as usize) = part };
         }
     }
 }
