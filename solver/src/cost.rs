@@ -20,45 +20,40 @@ use crate::timestep::courant_step;
 /// state `eos`: the simulation's wall time over its particle-steps in whole
 /// runs (to t = 0.55 s, the eight SPHERIC times) on one thread each, under
 /// a study's default load (one case per core) on this project's 2-core
-/// machine, d = 38 mm, on the cases that use each scheme (the models
-/// change the cost more than the passes do). Measured at e2ea2d0
-/// (2026-12-23, the pair loop in AVX lanes):
+/// machine, d = 38 mm, on the cases that use each scheme. Measured at
+/// 0c2149a (2026-12-24, the pair loop's flat groups; the figures before
+/// were 2.5-2.9 times these, at e2ea2d0), `wetbed study` with the cases'
+/// own steps and particles:
 ///
 /// - symplectic Euler, the paper's model at c0 = 1484 m/s, CFL 0.9 (a walk
 ///   of the candidates and a replay a step; `paper-reproduction`): the
-///   ls-dyna Morris (0.1, 0) static-h cases 0.243, 0.251, 0.288 and 0.297
-///   us at res 4, 5, 6 and 10 (1,314 to 8,210 particles), eq13 Morris
-///   (0.1, 0) 0.263 and 0.267 us (dynamic and static h): 0.27 us. Whole
-///   runs with the paper's two other laws cost more: Gruneisen (eq13
-///   (0.1, 0) and (1, 1), dynamic h, res 4) 0.368 and 0.351 us, 0.09 us
-///   more; the linear polynomial (ls-dyna (0.1, 0), res 4, alone: 0.294
-///   us against 0.212-0.224 us for Morris alone) 0.07 us more (a
-///   difference of runs alone, added to the loaded figure). Not the
-///   laws' own arithmetic: Gruneisen's pressure and sound speed are 1.1 %
-///   of the instructions of its run (cachegrind, to t = 0.01 s), and to
-///   t = 0.05 s its case costs 3 % more than Morris's; the difference
-///   grows over the run, with the flow;
+///   ls-dyna Morris (0.1, 0) static-h cases 0.095, 0.097, 0.101 and 0.103
+///   us at res 4, 5, 6 and 10 (1,314 to 8,210 particles; res 10 ran
+///   alone for its last two minutes), eq13 Morris (1, 1) dynamic h 0.095
+///   us: 0.10 us. The other laws cost little more: Gruneisen 0.103 (ls-dyna
+///   (0.1, 0), static h) and 0.100 us (eq13 (1, 1), dynamic h), the linear
+///   polynomial 0.097 us, all at res 4: 0.005 us more for Gruneisen,
+///   nothing for the polynomial;
 /// - the predictor-corrector, the modern preset (two fused walks;
-///   `open-questions --filter preset=modern`): 0.635, 0.477 and 0.556 us
-///   at res 4, 6 and 10 (2,250 to 10,496 particles), and run again 0.521,
-///   0.626 and 0.659 us (this machine's noise): 0.55 us, which puts all
-///   six within -14 % and +19 % (the preset's Tait is in this figure);
+///   `open-questions --filter preset=modern`): 0.197, 0.199 and 0.260 us at
+///   res 4, 6 and 10 (2,250 to 10,496 particles, wall particles counted;
+///   res 10 alone for most of its run): 0.215 us, which puts the three
+///   cases' estimates (at the steps Eq. (16) predicts, 3 % more than they
+///   took) 13 % and 12 % over and 14 % under (the preset's Tait is in this
+///   figure);
 /// - leap-frog, the modern models at CFL 0.2 (a walk and three replays):
-///   0.565 us at res 6, beside the res-10 case above: 0.57 us.
+///   0.196 us at res 6 (two runs side by side): the predictor-corrector's
+///   0.215 us.
 ///
-/// A run costs more per step once the water flows (pairs enter and leave
-/// the support, the list is rebuilt), and one case alone (`--jobs 1`) runs
-/// about 15-20 % under the estimate.
+/// One case alone (`--jobs 1`) runs up to some 15 % under the estimate.
 pub fn cpu_s_per_particle_step(integrator: IntegratorKind, eos: EosKind) -> f64 {
     let scheme = match integrator {
-        IntegratorKind::SymplecticEuler => 2.7e-7,
-        IntegratorKind::Leapfrog => 5.7e-7,
-        IntegratorKind::PredictorCorrector => 5.5e-7,
+        IntegratorKind::SymplecticEuler => 1.0e-7,
+        IntegratorKind::Leapfrog | IntegratorKind::PredictorCorrector => 2.15e-7,
     };
     let equation_of_state = match eos {
-        EosKind::Gruneisen => 0.9e-7,
-        EosKind::LinearPolynomial => 0.7e-7,
-        EosKind::Morris | EosKind::Tait => 0.0,
+        EosKind::Gruneisen => 0.05e-7,
+        EosKind::LinearPolynomial | EosKind::Morris | EosKind::Tait => 0.0,
     };
     scheme + equation_of_state
 }
@@ -142,18 +137,18 @@ mod tests {
     fn the_d38_res4_case_costs_what_the_hand_count_says() {
         let e = estimate(&d38(4, 12.1)).unwrap();
         assert_eq!((e.particles, e.steps), (1314, 2337));
-        // Symplectic Euler with Gruneisen (the default): 2.7e-7 + 0.9e-7 s
+        // Symplectic Euler with Gruneisen (the default): 1.0e-7 + 0.05e-7 s
         // per particle-step.
         assert!(
-            (e.cpu_s - 1314.0 * 2337.0 * 3.6e-7).abs() < 1e-9,
+            (e.cpu_s - 1314.0 * 2337.0 * 1.05e-7).abs() < 1e-9,
             "{}",
             e.cpu_s
         );
     }
 
     /// The physical c0 takes (1484 + 2.43) / (12.1 + 2.43) = 102 times the
-    /// steps; a particle-step with Gruneisen costs 6.6e-7 s with leap-frog,
-    /// 6.4e-7 s with the predictor-corrector, and 0.9e-7 s less with Morris.
+    /// steps; a particle-step with Gruneisen costs 2.2e-7 s with leap-frog
+    /// and with the predictor-corrector, and 0.05e-7 s less with Morris.
     #[test]
     fn physical_c0_costs_a_hundred_times_more_steps() {
         let reduced = estimate(&d38(4, 12.1)).unwrap();
@@ -165,19 +160,19 @@ mod tests {
             ..d38(4, 12.1)
         })
         .unwrap();
-        assert!((leapfrog.cpu_s - 1314.0 * 2337.0 * 6.6e-7).abs() < 1e-9);
+        assert!((leapfrog.cpu_s - 1314.0 * 2337.0 * 2.2e-7).abs() < 1e-9);
         let predictor_corrector = estimate(&CaseConfig {
             integrator: IntegratorKind::PredictorCorrector,
             ..d38(4, 12.1)
         })
         .unwrap();
-        assert!((predictor_corrector.cpu_s - 1314.0 * 2337.0 * 6.4e-7).abs() < 1e-9);
+        assert!((predictor_corrector.cpu_s - 1314.0 * 2337.0 * 2.2e-7).abs() < 1e-9);
         let morris = estimate(&CaseConfig {
             eos: EosKind::Morris,
             ..d38(4, 12.1)
         })
         .unwrap();
-        assert!((morris.cpu_s - 1314.0 * 2337.0 * 2.7e-7).abs() < 1e-9);
+        assert!((morris.cpu_s - 1314.0 * 2337.0 * 1.0e-7).abs() < 1e-9);
     }
 
     /// DBC walls add their particles: the fluid is the tank's 632 and the

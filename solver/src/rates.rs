@@ -1260,6 +1260,58 @@ mod tests {
     /// interactions, on a jittered lattice with wall particles below it; and
     /// either gives the bits of every pair evaluated from both sides (the
     /// shared parts, the mirrored diffusion included, lose nothing).
+    /// The groups hold each particle's upper pairs in row order, four to a
+    /// group, block by block, a short group padded with its last pair, and
+    /// every slot counted from its block's first.
+    #[test]
+    fn groups_hold_every_upper_pair_once_in_row_order() {
+        let (list, data) = jittered_lattice(true);
+        let mut groups = Groups::default();
+        groups.build(&list, 4);
+        for b in 0..data.len().div_ceil(BLOCK) {
+            let base = list.offset(b * BLOCK);
+            let mut seen: Vec<Vec<(u32, u32)>> = vec![vec![]; data.len()];
+            for g in groups.of_block(b) {
+                let i = g.i as usize;
+                assert_eq!(i / BLOCK, b, "particle {i} in block {b}");
+                let lanes: Vec<_> = g.j.iter().zip(&g.k).map(|(&j, &k)| (j, k)).collect();
+                let last = lanes.iter().position(|p| *p == lanes[3]).expect("a lane");
+                let real = last + 1;
+                assert!(lanes[real..].iter().all(|p| *p == lanes[3]), "{lanes:?}");
+                seen[i].extend(&lanes[..real]);
+            }
+            for i in b * BLOCK..((b + 1) * BLOCK).min(data.len()) {
+                let want: Vec<(u32, u32)> = list
+                    .upper(i)
+                    .iter()
+                    .map(|&k| {
+                        let slot = list.offset(i) + k as usize;
+                        (list.candidate(slot) as u32, (slot - base) as u32)
+                    })
+                    .collect();
+                assert_eq!(seen[i], want, "particle {i}");
+            }
+        }
+    }
+
+    /// A cache trusts the slots it recorded for a list build (the pass reads
+    /// them unchecked): another list built as often, over other particles,
+    /// must not pass for that build. Two lists built once each shared build
+    /// number 1 before builds were numbered across lists.
+    #[test]
+    #[should_panic(expected = "a replay over another list's pairs")]
+    fn a_cache_never_replays_over_another_lists_build() {
+        let (list, data) = jittered_lattice(false);
+        let (other, other_data) = jittered_lattice(true);
+        assert_ne!(list.generation(), other.generation());
+        let continuity = Continuity::<NoDiffusion>::default();
+        let mut sums = vec![DivergenceSums::default(); data.len()];
+        let mut cache = PairCache::default();
+        pair_sums(&CubicSpline, &list, &data, &continuity, &mut sums, &mut cache);
+        assert!(cache.is_valid());
+        pair_sums(&CubicSpline, &other, &other_data, &continuity, &mut sums, &mut cache);
+    }
+
     #[test]
     fn a_replay_gives_the_bits_of_an_evaluation() {
         let (list, data) = jittered_lattice(false);
