@@ -1280,7 +1280,7 @@ mod tests {
                 assert!(lanes[real..].iter().all(|p| *p == lanes[3]), "{lanes:?}");
                 seen[i].extend(&lanes[..real]);
             }
-            for i in b * BLOCK..((b + 1) * BLOCK).min(data.len()) {
+            for (i, seen) in seen.iter().enumerate().skip(b * BLOCK).take(BLOCK) {
                 let want: Vec<(u32, u32)> = list
                     .upper(i)
                     .iter()
@@ -1289,7 +1289,7 @@ mod tests {
                         (list.candidate(slot) as u32, (slot - base) as u32)
                     })
                     .collect();
-                assert_eq!(seen[i], want, "particle {i}");
+                assert_eq!(*seen, want, "particle {i}");
             }
         }
     }
@@ -1307,9 +1307,23 @@ mod tests {
         let continuity = Continuity::<NoDiffusion>::default();
         let mut sums = vec![DivergenceSums::default(); data.len()];
         let mut cache = PairCache::default();
-        pair_sums(&CubicSpline, &list, &data, &continuity, &mut sums, &mut cache);
+        pair_sums(
+            &CubicSpline,
+            &list,
+            &data,
+            &continuity,
+            &mut sums,
+            &mut cache,
+        );
         assert!(cache.is_valid());
-        pair_sums(&CubicSpline, &other, &other_data, &continuity, &mut sums, &mut cache);
+        pair_sums(
+            &CubicSpline,
+            &other,
+            &other_data,
+            &continuity,
+            &mut sums,
+            &mut cache,
+        );
     }
 
     #[test]
