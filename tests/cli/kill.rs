@@ -373,9 +373,10 @@ fn a_study_case_killed_after_its_checkpoint_is_resumed() {
     );
 }
 
-/// One case long enough (some 5 s, estimated over the one second asked
-/// for by `--checkpoint-after 1`) to get checkpoints from the study's
-/// default policy: the matrix sets no `checkpoint_every`.
+/// One case long enough (some 3 s, estimated over the one second asked
+/// for by `--checkpoint-after 1`, and over the policy's shortest interval
+/// of 2 s, so that a checkpoint comes before its end) to get checkpoints
+/// from the study's default policy: the matrix sets no `checkpoint_every`.
 const LONG_CASE: &str = r#"description = "one long case"
 reference = "stoker:0.156"
 shift = 0.043
@@ -385,7 +386,7 @@ depth = 0.038
 res = 10
 eos = "morris"
 c0 = 12.1
-t_end = 0.12
+t_end = 0.36
 dump_every = 0.04
 "#;
 
