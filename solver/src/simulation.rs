@@ -730,6 +730,44 @@ mod tests {
         assert!(sim.check().is_ok());
     }
 
+    /// The check's screen flags every particle the full tests fail (a
+    /// non-finite value, a fluid particle out of the domain or through the
+    /// gate, a density off the bound) and none of the state at rest.
+    #[test]
+    fn the_checks_screen_flags_every_failure() {
+        let mut sim = dam_break(0.038, 4);
+        let gate_x = sim.walls.gate().map(|g| g.x);
+        let n = sim.particles.len();
+        let flagged = |sim: &Simulation| (0..n).filter(|&i| sim.may_fail(i, gate_x)).count();
+        assert_eq!(flagged(&sim), 0);
+        let fluid = (0..n)
+            .find(|&i| sim.particles.kind[i] == kind::FLUID)
+            .unwrap();
+        let gate = *sim.walls.gate().unwrap();
+        let below_the_gate_top = 0.5 * gate.y_top;
+        let failures: [&dyn Fn(&mut Simulation); 5] = [
+            &|s| s.particles.h[fluid] = f64::NAN,
+            &|s| s.particles.x[fluid] = -1.0,
+            &|s| s.particles.rho[fluid] = RHO0 * (1.0 + 2.0 * s.density_bound),
+            &|s| s.particles.rho[fluid] = RHO0 * (1.0 - 2.0 * s.density_bound),
+            &|s| {
+                (s.particles.x_prev[fluid], s.particles.x[fluid]) =
+                    (gate.x - 0.001, gate.x + 0.001);
+                (s.particles.y_prev[fluid], s.particles.y[fluid]) =
+                    (below_the_gate_top, below_the_gate_top);
+            },
+        ];
+        for (k, fail) in failures.iter().enumerate() {
+            let mut broken = dam_break(0.038, 4);
+            fail(&mut broken);
+            assert!(broken.failure_of(fluid).is_some(), "failure {k} is one");
+            assert!(broken.may_fail(fluid, gate_x), "failure {k} unflagged");
+            assert!(broken.check().is_err(), "failure {k} unseen");
+        }
+        sim.particles.x[fluid] += 1e-4;
+        assert_eq!(flagged(&sim), 0, "a small move is no failure");
+    }
+
     /// What `wetbed run ... --t-end 0.001` writes in its first dump: the
     /// fluid's sum of m / rho0 is 0.38 H + 1.62 d to 0.5 % at res 4, 5, 6,
     /// 10 for both depths (c0 = 1484: the hydrostatic compression, at most

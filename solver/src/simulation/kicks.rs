@@ -165,11 +165,22 @@ impl Simulation {
         let n = self.particles.len();
         // find_map_first over chunks, a plain search within each: the
         // lowest failing index whatever the thread split, without rayon's
-        // per-item test of whether an earlier item has already failed.
+        // per-item test of whether an earlier item has already failed. A
+        // chunk is searched only when a screen without branches flags one
+        // of its particles: nearly every step none is (the search's tests
+        // branch on every value, and the walls' crossing test is a virtual
+        // call a particle).
+        let gate_x = self.walls.gate().map(|g| g.x);
         let failure = (0..n.div_ceil(MODEL_MIN_LEN))
             .into_par_iter()
             .find_map_first(|chunk| {
                 let particles = chunk * MODEL_MIN_LEN..((chunk + 1) * MODEL_MIN_LEN).min(n);
+                let flagged = particles
+                    .clone()
+                    .fold(false, |any, i| any | self.may_fail(i, gate_x));
+                if !flagged {
+                    return None;
+                }
                 particles
                     .into_iter()
                     .find_map(|i| self.failure_of(i).map(|why| (i, why)))
@@ -186,9 +197,30 @@ impl Simulation {
         }
     }
 
+    /// False only when particle i passes the blow-up checks
+    /// ([`Simulation::failure_of`] is `None`), without a branch: every test
+    /// of `failure_of`, and for the walls' crossing the necessary part,
+    /// a path that changes sides of the gate's plane at `gate_x`
+    /// (`WallModel::crossing` reports only such paths).
+    #[inline]
+    pub(super) fn may_fail(&self, i: usize, gate_x: Option<f64>) -> bool {
+        let p = &self.particles;
+        let [x0, x1, y0, y1] = self.domain;
+        let (x, y) = (p.x[i], p.y[i]);
+        let state = [x, y, p.vx[i], p.vy[i], p.rho[i], p.h[i]];
+        let finite = state.iter().fold(true, |all, v| all & v.is_finite());
+        let fluid = p.kind[i] == kind::FLUID;
+        let outside = (x < x0) | (x > x1) | (y < y0) | (y > y1);
+        let dense = (p.rho[i] / RHO0 - 1.0).abs() > self.density_bound;
+        let plane = gate_x.unwrap_or(f64::NAN);
+        // With no gate the product is NaN and the compare false.
+        let changes_side = (p.x_prev[i] - plane) * (x - plane) < 0.0;
+        !finite | dense | (fluid & (outside | changes_side))
+    }
+
     /// Why particle i fails the blow-up checks, or `None`.
     #[inline]
-    fn failure_of(&self, i: usize) -> Option<String> {
+    pub(super) fn failure_of(&self, i: usize) -> Option<String> {
         let p = &self.particles;
         let [x0, x1, y0, y1] = self.domain;
         let state = [p.x[i], p.y[i], p.vx[i], p.vy[i], p.rho[i], p.h[i]];

@@ -34,7 +34,9 @@ pub trait WallModel: Send + Sync {
     }
 
     /// Why a particle that moved from `from` to `to` during the step ending
-    /// at time t went through a wall, or `None`.
+    /// at time t went through a wall, or `None`. Only a path that changes
+    /// sides of the gate's plane can have (both models: [`through_gate`]):
+    /// the blow-up check asks only for those.
     fn crossing(&self, t: f64, from: [f64; 2], to: [f64; 2]) -> Option<String>;
 
     /// Sets the prescribed state of wall particles at time t (models
