@@ -849,8 +849,8 @@ impl<K: Kernel, I: PairInteraction> Pass<'_, K, I> {
     /// against the support and records, for every one, whether it is
     /// within, its kernel factor and its shared part (those of a candidate
     /// outside are never gathered) in the block's slots; `me` is i in every
-    /// lane. A pair that entered or left
-    /// the support marks both its particles `changed`.
+    /// lane. A pair that entered or left the support marks both its
+    /// particles `changed`.
     #[inline(always)]
     fn evaluate_group<L: Lanes>(
         &self,
@@ -892,11 +892,10 @@ impl<K: Kernel, I: PairInteraction> Pass<'_, K, I> {
     }
 
     /// The shared parts of group g's pairs from their recorded kernel
-    /// factors, into the block's slots. Candidates
-    /// outside the support are computed with the factor of their
-    /// evaluation (their shared parts are never gathered): nearly every
-    /// candidate is inside, and a fixed grouping keeps the loop free of
-    /// data-dependent branches.
+    /// factors, into the block's slots. Candidates outside the support are
+    /// computed with the factor of their evaluation (their shared parts are
+    /// never gathered): nearly every candidate is inside, and a fixed
+    /// grouping keeps the loop free of data-dependent branches.
     #[inline(always)]
     fn replay_group<L: Lanes>(
         &self,
