@@ -760,7 +760,10 @@ mod tests {
         for (k, fail) in failures.iter().enumerate() {
             let mut broken = dam_break(0.038, 4);
             fail(&mut broken);
-            assert!(broken.failure_of(fluid).is_some(), "failure {k} is one");
+            assert!(
+                broken.failure_of(fluid, gate_x).is_some(),
+                "failure {k} is one"
+            );
             assert!(broken.may_fail(fluid, gate_x), "failure {k} unflagged");
             assert!(broken.check().is_err(), "failure {k} unseen");
         }

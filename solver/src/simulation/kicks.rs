@@ -183,7 +183,7 @@ impl Simulation {
                 }
                 particles
                     .into_iter()
-                    .find_map(|i| self.failure_of(i).map(|why| (i, why)))
+                    .find_map(|i| self.failure_of(i, gate_x).map(|why| (i, why)))
             });
         self.counters.checks_s += start.elapsed().as_secs_f64();
         match failure {
@@ -197,58 +197,82 @@ impl Simulation {
         }
     }
 
-    /// False only when particle i passes the blow-up checks
-    /// ([`Simulation::failure_of`] is `None`), without a branch: every test
-    /// of `failure_of`, and for the walls' crossing the necessary part,
-    /// a path that changes sides of the gate's plane at `gate_x`
-    /// (`WallModel::crossing` reports only such paths).
-    #[inline]
-    pub(super) fn may_fail(&self, i: usize, gate_x: Option<f64>) -> bool {
+    /// The blow-up tests of particle i, each without a branch; for the
+    /// walls' crossing only its necessary part, a path that changes sides
+    /// of the gate's plane at `gate_x` (`WallModel::crossing` reports only
+    /// such paths).
+    #[inline(always)]
+    fn screen(&self, i: usize, gate_x: Option<f64>) -> Screen {
         let p = &self.particles;
         let [x0, x1, y0, y1] = self.domain;
         let (x, y) = (p.x[i], p.y[i]);
         let state = [x, y, p.vx[i], p.vy[i], p.rho[i], p.h[i]];
-        let finite = state.iter().fold(true, |all, v| all & v.is_finite());
         let fluid = p.kind[i] == kind::FLUID;
-        let outside = (x < x0) | (x > x1) | (y < y0) | (y > y1);
-        let dense = (p.rho[i] / RHO0 - 1.0).abs() > self.density_bound;
         let plane = gate_x.unwrap_or(f64::NAN);
-        // With no gate the product is NaN and the compare false.
-        let changes_side = (p.x_prev[i] - plane) * (x - plane) < 0.0;
-        !finite | dense | (fluid & (outside | changes_side))
+        Screen {
+            non_finite: !state.iter().fold(true, |all, v| all & v.is_finite()),
+            left_domain: fluid & ((x < x0) | (x > x1) | (y < y0) | (y > y1)),
+            off_density: (p.rho[i] / RHO0 - 1.0).abs() > self.density_bound,
+            // With no gate the product is NaN and the compare false.
+            changes_side: fluid & ((p.x_prev[i] - plane) * (x - plane) < 0.0),
+        }
     }
 
-    /// Why particle i fails the blow-up checks, or `None`.
-    #[inline]
-    pub(super) fn failure_of(&self, i: usize) -> Option<String> {
+    /// False only when particle i passes the blow-up checks
+    /// ([`Simulation::failure_of`] is `None`), without a branch.
+    #[inline(always)]
+    pub(super) fn may_fail(&self, i: usize, gate_x: Option<f64>) -> bool {
+        let t = self.screen(i, gate_x);
+        t.non_finite | t.left_domain | t.off_density | t.changes_side
+    }
+
+    /// Why particle i fails the blow-up checks, or `None`: the first of
+    /// its [`Screen`]'s tests that holds, and for a path through the gate's
+    /// plane the walls' own crossing test.
+    pub(super) fn failure_of(&self, i: usize, gate_x: Option<f64>) -> Option<String> {
         let p = &self.particles;
+        let t = self.screen(i, gate_x);
         let [x0, x1, y0, y1] = self.domain;
-        let state = [p.x[i], p.y[i], p.vx[i], p.vy[i], p.rho[i], p.h[i]];
-        if state.iter().any(|v| !v.is_finite()) {
+        if t.non_finite {
+            let state = [p.x[i], p.y[i], p.vx[i], p.vy[i], p.rho[i], p.h[i]];
             return Some(format!(
                 "non-finite state (x, y, vx, vy, rho, h) = {state:?}"
             ));
         }
-        let fluid = p.kind[i] == kind::FLUID;
-        if fluid && (p.x[i] < x0 || p.x[i] > x1 || p.y[i] < y0 || p.y[i] > y1) {
+        if t.left_domain {
             return Some(format!(
                 "left the domain [{x0}, {x1}] x [{y0}, {y1}] m at ({:.5}, {:.5})",
                 p.x[i], p.y[i]
             ));
         }
-        let mu = p.rho[i] / RHO0 - 1.0;
-        if mu.abs() > self.density_bound {
+        if t.off_density {
             return Some(format!(
                 "density {:.2} kg/m^3 is off rho0 by more than the bound {} ({:+.3})",
-                p.rho[i], self.density_bound, mu
+                p.rho[i],
+                self.density_bound,
+                p.rho[i] / RHO0 - 1.0
             ));
         }
-        if !fluid {
+        if !t.changes_side {
             return None;
         }
         self.walls
             .crossing(self.time, [p.x_prev[i], p.y_prev[i]], [p.x[i], p.y[i]])
     }
+}
+
+/// The blow-up tests of one particle ([`Simulation::check`]): one
+/// computation for the check's screen and for its messages.
+#[derive(Debug, Clone, Copy)]
+struct Screen {
+    /// A position, velocity, density or h is NaN or infinite.
+    non_finite: bool,
+    /// A fluid particle outside the domain.
+    left_domain: bool,
+    /// |rho / rho0 - 1| over the case's bound.
+    off_density: bool,
+    /// A fluid particle's step changed sides of the gate's plane.
+    changes_side: bool,
 }
 
 /// The corrector's density of the symplectic scheme (DualSPHysics'
