@@ -30,6 +30,8 @@ pub struct CellGrid {
     cells: Vec<u32>,
     order: Vec<u32>,
     cursor: Vec<u32>,
+    /// The cells in the new order while it is made (swapped with `cells`).
+    sorted_cells: Vec<u32>,
     scratch: PermuteScratch,
 }
 
@@ -40,13 +42,8 @@ impl CellGrid {
     /// only on the particle state, never on threads.
     pub fn rebuild(&mut self, particles: &mut Particles, cell_size: f64) {
         let n = particles.len();
-        let (mut xmin, mut xmax, mut ymin, mut ymax) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
-        for (&x, &y) in particles.x.iter().zip(&particles.y) {
-            xmin = xmin.min(x);
-            xmax = xmax.max(x);
-            ymin = ymin.min(y);
-            ymax = ymax.max(y);
-        }
+        let (x, y) = (&particles.x, &particles.y);
+        let [xmin, xmax, ymin, ymax] = bounds(x, y);
         self.inv_cell = 1.0 / cell_size;
         // One and a half cells of margin: the extreme particles land in the
         // second cell from the edge whatever the round-off.
@@ -61,14 +58,14 @@ impl CellGrid {
 
         let (x0, y0, inv, ncx) = (self.x0, self.y0, self.inv_cell, self.ncx);
         self.cells.clear();
-        self.cells.extend(
-            particles
-                .x
-                .iter()
-                .zip(&particles.y)
+        self.cells.par_extend(
+            (x, y)
+                .into_par_iter()
+                .with_min_len(STREAM_MIN_LEN)
                 .map(|(&x, &y)| cell_number(x, y, x0, y0, inv, ncx)),
         );
-        // Counting sort: histogram, exclusive prefix sum, scatter.
+        // Counting sort: histogram, exclusive prefix sum, scatter (serial,
+        // a few passes over 4-byte counts; the gathers below are the cost).
         self.starts.clear();
         self.starts.resize(ncells + 1, 0);
         for &c in &self.cells {
@@ -87,10 +84,21 @@ impl CellGrid {
             *slot += 1;
         }
         particles.permute(&self.order, &mut self.scratch);
-        for k in 0..ncells {
-            let (a, b) = (self.starts[k] as usize, self.starts[k + 1] as usize);
-            self.cells[a..b].fill(k as u32);
-        }
+        let cells = &self.cells;
+        self.sorted_cells.clear();
+        self.sorted_cells.par_extend(
+            self.order
+                .par_iter()
+                .with_min_len(STREAM_MIN_LEN)
+                .map(|&k| cells[k as usize]),
+        );
+        std::mem::swap(&mut self.cells, &mut self.sorted_cells);
+    }
+
+    /// The order of the last [`CellGrid::rebuild`]: position k now holds
+    /// the particle that was at `order()[k]` before it.
+    pub fn order(&self) -> &[u32] {
+        &self.order
     }
 
     /// The three index ranges (rows below, at and above) of the 3 x 3 cells
@@ -275,14 +283,20 @@ impl NeighbourList {
             .collect();
         self.start.clear();
         self.start.push(0);
-        self.j.clear();
-        for (counts, js) in blocks {
-            for c in counts {
-                let last = *self.start.last().unwrap_or(&0);
-                self.start.push(last + c);
-            }
-            self.j.extend_from_slice(&js);
+        let mut last = 0;
+        for &count in blocks.iter().flat_map(|(counts, _)| counts) {
+            last += count;
+            self.start.push(last);
         }
+        // The blocks' rows joined in parallel (a serial copy was a tenth of
+        // the 2-thread build).
+        let mut j = std::mem::take(&mut self.j);
+        j.resize(last as usize, 0);
+        self.split_at_blocks(&mut j)
+            .into_par_iter()
+            .zip(&blocks)
+            .for_each(|(to, (_, js))| to.copy_from_slice(js));
+        self.j = j;
         self.find_mates();
         self.x_ref.clone_from(x);
         self.y_ref.clone_from(y);
@@ -307,44 +321,86 @@ impl NeighbourList {
     /// Fills `mate` (each slot (i, j)'s position of i in j's row) and the
     /// rows' upper candidates ([`NeighbourList::upper`]).
     fn find_mates(&mut self) {
-        let n = self.start.len() - 1;
-        let blocks: Vec<(Vec<u32>, Vec<u32>, Vec<u32>)> = (0..n.div_ceil(BLOCK))
+        let (n, slots) = (self.particles(), self.slots());
+        let (mut mate, mut upper) = (
+            std::mem::take(&mut self.mate),
+            std::mem::take(&mut self.upper),
+        );
+        let mut upper_count = std::mem::take(&mut self.upper_count);
+        mate.resize(slots, 0);
+        upper.resize(slots, 0);
+        upper_count.resize(n, 0);
+        let list = &*self;
+        list.split_at_blocks(&mut mate)
             .into_par_iter()
-            .map(|b| {
-                let range = b * BLOCK..((b + 1) * BLOCK).min(n);
-                let slots = self.offset(range.end) - self.offset(range.start);
-                let (mut mates, mut upper) = (Vec::with_capacity(slots), vec![0; slots]);
-                let mut upper_count = Vec::with_capacity(range.len());
-                for i in range {
-                    let row_upper = &mut upper[mates.len()..];
+            .zip(list.split_at_blocks(&mut upper))
+            .zip(upper_count.par_chunks_mut(BLOCK))
+            .enumerate()
+            .for_each(|(b, ((mates, upper), upper_count))| {
+                let base = list.offset(b * BLOCK);
+                for (k, upper_count) in upper_count.iter_mut().enumerate() {
+                    let i = b * BLOCK + k;
+                    let first = list.offset(i) - base;
+                    let (mates, row_upper) = (&mut mates[first..], &mut upper[first..]);
                     let mut count = 0;
-                    for (k, &j) in self.candidates(i).iter().enumerate() {
+                    for (k, &j) in list.candidates(i).iter().enumerate() {
                         // Rows are in ascending index order (the walk's three
                         // ranges are), and the test of `build` is symmetric in
                         // i and j bit for bit: i is in j's row.
-                        let row = self.candidates(j as usize);
+                        let row = list.candidates(j as usize);
                         let at = row.binary_search(&(i as u32));
                         let at = at.expect("neighbour list rows are symmetric and sorted");
-                        mates.push((self.offset(j as usize) + at) as u32);
+                        mates[k] = (list.offset(j as usize) + at) as u32;
                         if j as usize > i {
                             row_upper[count] = k as u32;
                             count += 1;
                         }
                     }
-                    upper_count.push(count as u32);
+                    *upper_count = count as u32;
                 }
-                (mates, upper, upper_count)
-            })
-            .collect();
-        self.mate.clear();
-        self.upper.clear();
-        self.upper_count.clear();
-        for (mates, upper, upper_count) in blocks {
-            self.mate.extend_from_slice(&mates);
-            self.upper.extend_from_slice(&upper);
-            self.upper_count.extend_from_slice(&upper_count);
-        }
+            });
+        (self.mate, self.upper, self.upper_count) = (mate, upper, upper_count);
     }
+
+    /// `slots` (one entry per candidate slot) split at block boundaries:
+    /// block b holds the slots of particles b BLOCK .. (b + 1) BLOCK.
+    pub fn split_at_blocks<'a, T>(&self, mut slots: &'a mut [T]) -> Vec<&'a mut [T]> {
+        let n = self.particles();
+        assert_eq!(slots.len(), self.offset(n), "one entry per slot");
+        let mut blocks = Vec::with_capacity(n.div_ceil(BLOCK));
+        let mut done = 0;
+        for b in 0..n.div_ceil(BLOCK) {
+            let end = self.offset(((b + 1) * BLOCK).min(n));
+            let (head, tail) = std::mem::take(&mut slots).split_at_mut(end - done);
+            blocks.push(head);
+            slots = tail;
+            done = end;
+        }
+        blocks
+    }
+}
+
+/// The extent of the points, [xmin, xmax, ymin, ymax].
+fn bounds(x: &[f64], y: &[f64]) -> [f64; 4] {
+    let far = [f64::MAX, f64::MIN, f64::MAX, f64::MIN];
+    (x, y)
+        .into_par_iter()
+        .with_min_len(STREAM_MIN_LEN)
+        .fold(
+            || far,
+            |[x0, x1, y0, y1], (&x, &y)| [x0.min(x), x1.max(x), y0.min(y), y1.max(y)],
+        )
+        .reduce(
+            || far,
+            |a, b| {
+                [
+                    a[0].min(b[0]),
+                    a[1].max(b[1]),
+                    a[2].min(b[2]),
+                    a[3].max(b[3]),
+                ]
+            },
+        )
 }
 
 /// Cell number (row by row) of a point in the grid with origin (x0, y0),

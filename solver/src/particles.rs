@@ -1,5 +1,7 @@
 //! The particle state as structure-of-arrays.
 
+use rayon::prelude::*;
+
 /// Particle kind, the dump's `kind` column.
 pub mod kind {
     /// Fluid.
@@ -71,16 +73,10 @@ impl Particles {
     }
 
     /// Reorders every field: new position k holds old particle `order[k]`.
-    /// `scratch` is reused between calls so that sorting does not allocate.
+    /// `scratch` is reused between calls so that sorting does not allocate;
+    /// the fields are gathered in parallel, one task each.
     pub fn permute(&mut self, order: &[u32], scratch: &mut PermuteScratch) {
-        fn apply<T: Copy>(v: &mut [T], order: &[u32], tmp: &mut Vec<T>) {
-            tmp.clear();
-            tmp.extend(order.iter().map(|&k| v[k as usize]));
-            v.copy_from_slice(tmp);
-        }
-        apply(&mut self.id, order, &mut scratch.ids);
-        apply(&mut self.kind, order, &mut scratch.kinds);
-        for field in [
+        let values = [
             &mut self.x,
             &mut self.y,
             &mut self.vx,
@@ -90,10 +86,37 @@ impl Particles {
             &mut self.m,
             &mut self.x_prev,
             &mut self.y_prev,
-        ] {
-            apply(field, order, &mut scratch.values);
-        }
+        ];
+        scratch.values.resize_with(values.len(), Vec::new);
+        rayon::join(
+            || {
+                gather(&mut self.id, order, &mut scratch.ids);
+                gather(&mut self.kind, order, &mut scratch.kinds);
+            },
+            || permute_fields(values, order, &mut scratch.values),
+        );
     }
+}
+
+/// Reorders each of `fields` by `order` (see [`Particles::permute`]), in
+/// parallel, with one scratch buffer a field.
+pub(crate) fn permute_fields<const N: usize>(
+    fields: [&mut Vec<f64>; N],
+    order: &[u32],
+    scratch: &mut [Vec<f64>],
+) {
+    fields
+        .into_par_iter()
+        .zip(scratch)
+        .for_each(|(field, tmp)| gather(field, order, tmp));
+}
+
+/// `v` reordered: new position k holds old `v[order[k]]`; `tmp` takes the
+/// old buffer (reused by the next call, so nothing is copied back).
+fn gather<T: Copy>(v: &mut Vec<T>, order: &[u32], tmp: &mut Vec<T>) {
+    tmp.clear();
+    tmp.extend(order.iter().map(|&k| v[k as usize]));
+    std::mem::swap(v, tmp);
 }
 
 /// Reusable buffers of [`Particles::permute`].
@@ -101,5 +124,5 @@ impl Particles {
 pub struct PermuteScratch {
     ids: Vec<u32>,
     kinds: Vec<u8>,
-    values: Vec<f64>,
+    values: Vec<Vec<f64>>,
 }

@@ -569,33 +569,62 @@ impl Groups {
     /// The groups of `list`'s upper pairs for `lanes` pairs at a time.
     fn build(&mut self, list: &NeighbourList, lanes: usize) {
         let n = list.particles();
-        self.groups.clear();
+        let blocks = 0..n.div_ceil(BLOCK);
+        let particles = |b: usize| b * BLOCK..((b + 1) * BLOCK).min(n);
+        // Each block's count first, so that the blocks fill their own part
+        // of one array in parallel.
+        let counts: Vec<u32> = blocks
+            .clone()
+            .into_par_iter()
+            .map(|b| {
+                let groups = particles(b).map(|i| list.upper(i).len().div_ceil(lanes));
+                groups.sum::<usize>() as u32
+            })
+            .collect();
         self.start.clear();
         self.start.push(0);
-        for b in 0..n.div_ceil(BLOCK) {
-            let base = list.offset(b * BLOCK);
-            for i in b * BLOCK..((b + 1) * BLOCK).min(n) {
-                let row = list.offset(i)..list.offset(i + 1);
-                for ks in list.upper(i).chunks(lanes) {
-                    let slots = lane_slots(ks).map(|k| row.start + k);
-                    // What the pass's unchecked accesses rely on (once per
-                    // list build): each slot in i's row, so in block b's
-                    // slots, and each neighbour a particle of the list.
-                    assert!(
-                        slots
-                            .iter()
-                            .all(|&s| row.contains(&s) && list.candidate(s) < n),
-                        "an upper candidate outside the list"
-                    );
-                    self.groups.push(Group {
-                        i: i as u32,
-                        j: slots.map(|s| list.candidate(s) as u32),
-                        k: slots.map(|s| (s - base) as u32),
-                    });
-                }
-            }
-            self.start.push(self.groups.len() as u32);
+        let mut total = 0;
+        for count in counts {
+            total += count;
+            self.start.push(total);
         }
+        self.groups.resize(total as usize, Group::default());
+        let mut rest = &mut self.groups[..];
+        let mut of_blocks = Vec::with_capacity(blocks.len());
+        for b in blocks {
+            let len = (self.start[b + 1] - self.start[b]) as usize;
+            let (head, tail) = std::mem::take(&mut rest).split_at_mut(len);
+            of_blocks.push(head);
+            rest = tail;
+        }
+        of_blocks
+            .into_par_iter()
+            .enumerate()
+            .for_each(|(b, groups)| {
+                let base = list.offset(b * BLOCK);
+                let mut groups = groups.iter_mut();
+                for i in particles(b) {
+                    let row = list.offset(i)..list.offset(i + 1);
+                    for (ks, group) in list.upper(i).chunks(lanes).zip(&mut groups) {
+                        let slots = lane_slots(ks).map(|k| row.start + k);
+                        // What the pass's unchecked accesses rely on (once per
+                        // list build): each slot in i's row, so in block b's
+                        // slots, and each neighbour a particle of the list.
+                        assert!(
+                            slots
+                                .iter()
+                                .all(|&s| row.contains(&s) && list.candidate(s) < n),
+                            "an upper candidate outside the list"
+                        );
+                        *group = Group {
+                            i: i as u32,
+                            j: slots.map(|s| list.candidate(s) as u32),
+                            k: slots.map(|s| (s - base) as u32),
+                        };
+                    }
+                }
+                debug_assert!(groups.next().is_none(), "a block's groups miscounted");
+            });
     }
 
     /// Block b's groups.
@@ -668,10 +697,10 @@ pub fn pair_sums<K: Kernel, I: PairInteraction>(
         changed,
         groups,
     };
-    split_at_blocks(list, inside, n)
+    list.split_at_blocks(inside)
         .into_par_iter()
-        .zip(split_at_blocks(list, f, n))
-        .zip(split_at_blocks(list, shared, n))
+        .zip(list.split_at_blocks(f))
+        .zip(list.split_at_blocks(shared))
         .enumerate()
         .for_each(|(b, ((inside, f), shared))| {
             pass.shared_of_block(width, replay, b, (inside, f, shared));
@@ -679,9 +708,9 @@ pub fn pair_sums<K: Kernel, I: PairInteraction>(
     // Each particle's sum over its pairs (recorded first when evaluating).
     let (inside, f, shared) = (&inside[..], &f[..], &shared[..]);
     if !replay {
-        split_at_blocks(list, pair_j, n)
+        list.split_at_blocks(pair_j)
             .into_par_iter()
-            .zip(split_at_blocks(list, pair_slot, n))
+            .zip(list.split_at_blocks(pair_slot))
             .zip(count.par_chunks_mut(BLOCK))
             .enumerate()
             .for_each(|(b, ((js, slots), counts))| {
@@ -721,25 +750,6 @@ fn take_flag(flag: &AtomicBool) -> bool {
         flag.store(false, Ordering::Relaxed);
     }
     set
-}
-
-/// `slots` split at block boundaries: block b holds the slots of particles
-/// b BLOCK .. (b + 1) BLOCK.
-fn split_at_blocks<'a, T>(
-    list: &NeighbourList,
-    mut slots: &'a mut [T],
-    n: usize,
-) -> Vec<&'a mut [T]> {
-    let mut blocks = Vec::with_capacity(n.div_ceil(BLOCK));
-    let mut done = 0;
-    for b in 0..n.div_ceil(BLOCK) {
-        let end = list.offset(((b + 1) * BLOCK).min(n));
-        let (head, tail) = std::mem::take(&mut slots).split_at_mut(end - done);
-        blocks.push(head);
-        slots = tail;
-        done = end;
-    }
-    blocks
 }
 
 /// Particle i's recorded pairs: (neighbour j, slot holding the pair).
@@ -877,7 +887,7 @@ impl<K: Kernel, I: PairInteraction> Pass<'_, K, I> {
             let k = g.k[l] as usize;
             let within = within >> l & 1 == 1;
             // SAFETY: k is in the block's slots (checked at `Groups::build`;
-            // the block's slices are its slots, `split_at_blocks`).
+            // the block's slices are its slots, `NeighbourList::split_at_blocks`).
             let inside = unsafe { inside.get_unchecked_mut(k) };
             if within != *inside {
                 *inside = within;

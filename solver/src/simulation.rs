@@ -17,7 +17,7 @@ use crate::geometry::Geometry;
 use crate::integrator::{self, Integrator};
 use crate::kernel::{CubicSpline, Kernel, WendlandC2};
 use crate::neighbours::{CellGrid, NeighbourList};
-use crate::particles::{Particles, kind};
+use crate::particles::{Particles, kind, permute_fields};
 use crate::rates::{
     Continuity, ContinuityAndMomentum, DivergenceSums, ForceSums, Momentum, PairCache, PairData,
     PressureSplit, acceleration, density_rate, pair_sums,
@@ -92,13 +92,37 @@ pub struct Rates {
     pub dh: Vec<f64>,
 }
 
-/// Saved fields of the state at a step's start, indexed by particle id.
+/// Saved fields of the state at a step's start, in the particles' order.
 #[derive(Debug, Clone, Default)]
 pub(crate) struct StepStart {
     pub(crate) vx: Vec<f64>,
     pub(crate) vy: Vec<f64>,
     pub(crate) rho: Vec<f64>,
     pub(crate) h: Vec<f64>,
+    scratch: Vec<Vec<f64>>,
+}
+
+impl StepStart {
+    pub(crate) fn fields_mut(&mut self) -> [&mut Vec<f64>; 4] {
+        [&mut self.vx, &mut self.vy, &mut self.rho, &mut self.h]
+    }
+
+    /// Forgets the saved state (used up by the corrector): a sort before the
+    /// next step's start need not reorder it.
+    pub(crate) fn clear(&mut self) {
+        self.fields_mut().into_iter().for_each(Vec::clear);
+    }
+
+    /// Follows a sort of the particles (see [`Particles::permute`]); no
+    /// saved state (cleared, or none yet) is left alone.
+    fn permute(&mut self, order: &[u32]) {
+        if self.vx.len() == order.len() {
+            let mut scratch = std::mem::take(&mut self.scratch);
+            scratch.resize_with(4, Vec::new);
+            permute_fields(self.fields_mut(), order, &mut scratch);
+            self.scratch = scratch;
+        }
+    }
 }
 
 /// One SPH simulation: the state, the models, and the step.
@@ -143,8 +167,8 @@ pub struct Simulation {
     /// The sums of the fused pass (sized at its first use).
     both: Vec<(DivergenceSums, ForceSums)>,
     /// The velocities, densities and smoothing lengths at the start of
-    /// the step, by particle id (the predictor-corrector's corrector starts
-    /// from them; the particles may be sorted again in between).
+    /// the step (the predictor-corrector's corrector starts from them; the
+    /// particles may be sorted again in between, and these with them).
     step_start: StepStart,
     /// The pairs and kernel factors recorded by the last walk of the list,
     /// replayed by every later pass at the same positions and h.
@@ -422,6 +446,9 @@ impl Simulation {
         let support = self.support();
         if self.neighbours.is_stale(&self.particles, support) {
             self.grid.rebuild(&mut self.particles, self.cell_size);
+            // The predictor-corrector sorts within a step, between saving
+            // its start and correcting from it.
+            self.step_start.permute(self.grid.order());
             self.neighbours
                 .build(&self.grid, &self.particles, support, self.skin);
             self.counters.neighbour_builds += 1;
@@ -696,6 +723,38 @@ mod tests {
             ..CaseConfig::default()
         };
         Simulation::new(&case, &Geometry::of_case(&case)).unwrap()
+    }
+
+    /// The step's saved start follows a sort within the step (the
+    /// predictor-corrector's second list update may sort): each saved
+    /// value stays with its particle.
+    #[test]
+    fn the_saved_step_start_follows_a_sort() {
+        let mut sim = dam_break(0.038, 4);
+        let n = sim.particles.len();
+        for i in 0..n {
+            // Distinct values, and a state whose sort is far from the identity.
+            let id = f64::from(sim.particles.id[i]);
+            (sim.particles.vx[i], sim.particles.vy[i]) = (id, -id);
+            (sim.particles.rho[i], sim.particles.h[i]) = (RHO0 + id, 1.0 + id);
+        }
+        sim.save_step_start();
+        for x in &mut sim.particles.x {
+            *x = -*x;
+        }
+        sim.invalidate_neighbours();
+        sim.update_neighbours();
+        assert_ne!(sim.grid.order(), (0..n as u32).collect::<Vec<_>>());
+        let saved = &sim.step_start;
+        for (i, &id) in sim.particles.id.iter().enumerate() {
+            let id = f64::from(id);
+            assert_eq!([saved.vx[i], saved.vy[i]], [id, -id], "particle {i}");
+            assert_eq!(
+                [saved.rho[i], saved.h[i]],
+                [RHO0 + id, 1.0 + id],
+                "particle {i}"
+            );
+        }
     }
 
     /// Of two failing particles in different chunks of the check, the one

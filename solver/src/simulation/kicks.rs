@@ -111,19 +111,17 @@ impl Simulation {
     }
 
     /// Keeps the velocities, densities and smoothing lengths of the step's
-    /// start, by particle id, for [`Simulation::correct_from_step_start`].
+    /// start for [`Simulation::correct_from_step_start`], in the particles'
+    /// order (a sort in between reorders them too, see
+    /// [`Simulation::update_neighbours`]).
     pub(crate) fn save_step_start(&mut self) {
         let start = Instant::now();
         let (p, saved) = (&self.particles, &mut self.step_start);
-        let n = p.len();
-        for field in [&mut saved.vx, &mut saved.vy, &mut saved.rho, &mut saved.h] {
-            field.resize(n, 0.0);
-        }
-        for (k, &id) in p.id.iter().enumerate() {
-            let id = id as usize;
-            (saved.vx[id], saved.vy[id]) = (p.vx[k], p.vy[k]);
-            (saved.rho[id], saved.h[id]) = (p.rho[k], p.h[k]);
-        }
+        saved
+            .fields_mut()
+            .into_par_iter()
+            .zip([&p.vx, &p.vy, &p.rho, &p.h])
+            .for_each(|(to, from)| to.clone_from(from));
         self.counters.integration_s += start.elapsed().as_secs_f64();
     }
 
@@ -137,22 +135,21 @@ impl Simulation {
         let fields = (&mut p.vx[..], &mut p.vy[..], &mut p.rho[..], &mut p.h[..]);
         fields
             .into_par_iter()
-            .zip(&p.id[..])
             .zip(&p.kind[..])
             .enumerate()
             .with_min_len(STREAM_MIN_LEN)
-            .for_each(|(i, (((vx, vy, rho, h), &id), &which))| {
-                let id = id as usize;
-                *rho = symplectic_density(saved.rho[id], *rho, r.drho[i], dt);
+            .for_each(|(i, ((vx, vy, rho, h), &which))| {
+                *rho = symplectic_density(saved.rho[i], *rho, r.drho[i], dt);
                 if which != kind::FLUID {
                     // As in the density kick: walls never pull the fluid in.
                     *rho = rho.max(RHO0);
                     return;
                 }
-                *vx = saved.vx[id] + dt * r.ax[i];
-                *vy = saved.vy[id] + dt * r.ay[i];
-                *h = saved.h[id];
+                *vx = saved.vx[i] + dt * r.ax[i];
+                *vy = saved.vy[i] + dt * r.ay[i];
+                *h = saved.h[i];
             });
+        self.step_start.clear();
         self.counters.integration_s += start.elapsed().as_secs_f64();
         self.kick_smoothing(dt);
     }

@@ -15,6 +15,8 @@
 use super::{WallModel, through_gate};
 use crate::geometry::{Gate, WallLine};
 use crate::particles::{Particles, kind};
+use crate::tasks::STREAM_MIN_LEN;
+use rayon::prelude::*;
 
 /// The DBC wall model: the wall lines (for run.json), the gate and the
 /// gate particles' positions at t = 0 (by id), which its prescribed motion
@@ -74,21 +76,42 @@ impl WallModel for DynamicBoundary {
     /// up at the gate's speed; fixed wall particles at rest.
     fn prescribe(&self, t: f64, p: &mut Particles) -> bool {
         let speed = self.gate.map_or(0.0, |g| g.speed);
-        let mut moved = false;
-        for i in 0..p.len() {
-            match p.kind[i] {
+        let (first_gate_id, gate_start) = (self.first_gate_id, &self.gate_start);
+        let Particles {
+            id,
+            kind,
+            x,
+            y,
+            vx,
+            vy,
+            ..
+        } = p;
+        (
+            &id[..],
+            &kind[..],
+            &mut x[..],
+            &mut y[..],
+            &mut vx[..],
+            &mut vy[..],
+        )
+            .into_par_iter()
+            .with_min_len(STREAM_MIN_LEN)
+            .map(|(&id, &which, x, y, vx, vy)| match which {
                 kind::GATE => {
-                    let start = self.gate_start[(p.id[i] - self.first_gate_id) as usize];
+                    let start = gate_start[(id - first_gate_id) as usize];
                     let at = (start[0], start[1] + speed * t);
-                    moved |= (p.x[i], p.y[i]) != at;
-                    (p.x[i], p.y[i]) = at;
-                    (p.vx[i], p.vy[i]) = (0.0, speed);
+                    let moved = (*x, *y) != at;
+                    (*x, *y) = at;
+                    (*vx, *vy) = (0.0, speed);
+                    moved
                 }
-                kind::WALL => (p.vx[i], p.vy[i]) = (0.0, 0.0),
-                _ => {}
-            }
-        }
-        moved
+                kind::WALL => {
+                    (*vx, *vy) = (0.0, 0.0);
+                    false
+                }
+                _ => false,
+            })
+            .reduce(|| false, |a, b| a | b)
     }
 
     fn fixed_walls(&self) -> &[WallLine] {
