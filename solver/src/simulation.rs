@@ -176,6 +176,9 @@ pub struct Simulation {
     rates: Rates,
     /// min_i 0.25 sqrt(h_i / |a_i|) of the last momentum pass, s.
     force_step: f64,
+    /// The time the walls last prescribed the particles for (NaN: none
+    /// yet): the step's end asks again only for another time.
+    prescribed_at: f64,
     time: f64,
     steps: u64,
     counters: Counters,
@@ -298,6 +301,7 @@ impl Simulation {
             },
             // Before the first momentum pass the only acceleration is gravity.
             force_step: force_step(h0, GRAVITY),
+            prescribed_at: f64::NAN,
             time: 0.0,
             steps: 0,
             counters: Counters::default(),
@@ -371,7 +375,9 @@ impl Simulation {
         // The drift put the prescribed particles where they are at the
         // step's end; a landing step's end is `target`, which may differ
         // from time + dt by round-off.
-        if self.walls.prescribe(self.time, &mut self.particles) {
+        if self.time.to_bits() != self.prescribed_at.to_bits()
+            && self.walls.prescribe(self.time, &mut self.particles)
+        {
             self.cache.invalidate();
         }
         self.check()?;
@@ -636,15 +642,17 @@ impl Simulation {
         let (p, walls, sums) = (&self.particles, self.walls.as_ref(), &self.forces);
         let r = &mut self.rates;
         let chunks = r.ax.par_chunks_mut(MODEL_MIN_LEN);
-        let smallest_ratio = (chunks, r.ay.par_chunks_mut(MODEL_MIN_LEN))
+        let (smallest_ratio, pairs) = (chunks, r.ay.par_chunks_mut(MODEL_MIN_LEN))
             .into_par_iter()
             .enumerate()
             .map(|(chunk, (ax, ay))| {
                 let first = chunk * MODEL_MIN_LEN;
                 walls.accelerations(t, p, first, ax, ay);
                 let mut smallest = f64::INFINITY;
+                let mut pairs = 0;
                 for (k, (ax, ay)) in ax.iter_mut().zip(ay).enumerate() {
                     let i = first + k;
+                    pairs += u64::from(sums[i].pairs);
                     if p.kind[i] != kind::FLUID {
                         // Wall particles are never integrated (DBC).
                         (*ax, *ay) = (0.0, 0.0);
@@ -653,12 +661,12 @@ impl Simulation {
                     [*ax, *ay] = acceleration(&sums[i], [*ax, *ay]);
                     smallest = smallest.min(h_over_accel(p.h[i], (*ax * *ax + *ay * *ay).sqrt()));
                 }
-                smallest
+                (smallest, pairs)
             })
-            .reduce(|| f64::INFINITY, f64::min);
+            .reduce(|| (f64::INFINITY, 0), |a, b| (a.0.min(b.0), a.1 + b.1));
         self.force_step = force_step_of_ratio(smallest_ratio);
         self.counters.particle_evaluations += p.len() as u64;
-        self.counters.pairs += sums.iter().map(|s| u64::from(s.pairs)).sum::<u64>();
+        self.counters.pairs += pairs;
     }
 
     /// Support radius over h of the case's kernel.
@@ -676,12 +684,22 @@ impl Simulation {
         let (mut weighted, mut weights) = (0.0, 0.0);
         with_kernel!(self.kernel, k => {
             let support = k.support_factor();
-            for i in (0..p.len()).filter(|&i| p.kind[i] == kind::FLUID) {
-                let reach = support * p.h[i];
+            // The few particles within reach found in parallel, in index
+            // order (rayon's collect keeps it), then summed in that order:
+            // the bits of a serial scan, which was 2 % of a 2-thread run
+            // (sampled every 0.1 ms).
+            let near: Vec<usize> = (0..p.len())
+                .into_par_iter()
+                .with_min_len(STREAM_MIN_LEN)
+                .filter(|&i| {
+                    let reach = support * p.h[i];
+                    let (dx, dy) = (point[0] - p.x[i], point[1] - p.y[i]);
+                    // Negated as the serial scan tested it (a NaN is near).
+                    p.kind[i] == kind::FLUID && !(dx.abs() >= reach || dy.abs() >= reach)
+                })
+                .collect();
+            for i in near {
                 let (dx, dy) = (point[0] - p.x[i], point[1] - p.y[i]);
-                if dx.abs() >= reach || dy.abs() >= reach {
-                    continue;
-                }
                 let w = k.value(dx.hypot(dy), p.h[i]) * p.m[i] / p.rho[i];
                 weighted += w * self.eos.pressure(p.rho[i]);
                 weights += w;

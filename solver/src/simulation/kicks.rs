@@ -107,6 +107,7 @@ impl Simulation {
                 *y += dt * vy;
             });
         self.walls.prescribe(end, p);
+        self.prescribed_at = end;
         self.counters.integration_s += start.elapsed().as_secs_f64();
     }
 
