@@ -705,37 +705,31 @@ pub fn pair_sums<K: Kernel, I: PairInteraction>(
         .for_each(|(b, ((inside, f), shared))| {
             pass.shared_of_block(width, replay, b, (inside, f, shared));
         });
-    // Each particle's sum over its pairs (recorded first when evaluating).
+    // Each particle's sum over its pairs, recorded first when evaluating
+    // (one pass: a particle's records are its block's own).
     let (inside, f, shared) = (&inside[..], &f[..], &shared[..]);
-    if !replay {
-        list.split_at_blocks(pair_j)
-            .into_par_iter()
-            .zip(list.split_at_blocks(pair_slot))
-            .zip(count.par_chunks_mut(BLOCK))
-            .enumerate()
-            .for_each(|(b, ((js, slots), counts))| {
-                let base = list.offset(b * BLOCK);
-                for (k, count) in counts.iter_mut().enumerate() {
-                    let i = b * BLOCK + k;
-                    // At a new list every particle is recorded; else only those
-                    // whose pairs changed (their records are what a new
-                    // recording would write).
-                    if take_flag(&changed[i]) || all_new {
-                        let own = list.offset(i) - base..list.offset(i + 1) - base;
-                        let (js, slots) = (&mut js[own.clone()], &mut slots[own]);
-                        *count = record_pairs(list, inside, i, js, slots);
-                    }
+    list.split_at_blocks(pair_j)
+        .into_par_iter()
+        .zip(list.split_at_blocks(pair_slot))
+        .zip(count.par_chunks_mut(BLOCK))
+        .zip(out.par_chunks_mut(BLOCK))
+        .enumerate()
+        .for_each(|(b, (((js, slots), counts), sums))| {
+            let base = list.offset(b * BLOCK);
+            for (k, (count, sum)) in counts.iter_mut().zip(sums).enumerate() {
+                let i = b * BLOCK + k;
+                let own = list.offset(i) - base..list.offset(i + 1) - base;
+                let (js, slots) = (&mut js[own.clone()], &mut slots[own]);
+                // At a new list every particle is recorded; else only those
+                // whose pairs changed (their records are what a new
+                // recording would write).
+                if !replay && (take_flag(&changed[i]) || all_new) {
+                    *count = record_pairs(list, inside, i, js, slots);
                 }
-            });
-    }
-    let (pair_j, pair_slot, count) = (&pair_j[..], &pair_slot[..], &count[..]);
-    out.par_chunks_mut(BLOCK).enumerate().for_each(|(b, sums)| {
-        for (k, s) in sums.iter_mut().enumerate() {
-            let i = b * BLOCK + k;
-            let pairs = recorded(list, pair_j, pair_slot, count, i);
-            *s = gather(data, interaction, i, pairs, f, shared);
-        }
-    });
+                let pairs = recorded(js, slots, *count);
+                *sum = gather(data, interaction, i, pairs, f, shared);
+            }
+        });
     *valid = true;
 }
 
@@ -752,19 +746,18 @@ fn take_flag(flag: &AtomicBool) -> bool {
     set
 }
 
-/// Particle i's recorded pairs: (neighbour j, slot holding the pair).
+/// A particle's recorded pairs, the first `count` of its row's records
+/// `js` and `slots`: (neighbour j, slot holding the pair).
 #[inline(always)]
 fn recorded<'a>(
-    list: &NeighbourList,
-    pair_j: &'a [u32],
-    pair_slot: &'a [u32],
-    count: &[u32],
-    i: usize,
+    js: &'a [u32],
+    slots: &'a [u32],
+    count: u32,
 ) -> impl Iterator<Item = (usize, usize)> + 'a {
-    let at = list.offset(i)..list.offset(i) + count[i] as usize;
-    pair_j[at.clone()]
+    let count = count as usize;
+    js[..count]
         .iter()
-        .zip(&pair_slot[at])
+        .zip(&slots[..count])
         .map(|(&j, &slot)| (j as usize, slot as usize))
 }
 

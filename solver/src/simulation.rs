@@ -567,17 +567,24 @@ impl Simulation {
             &mut self.both,
             &mut self.cache,
         ));
-        (
-            &mut self.divergence[..],
-            &mut self.forces[..],
-            &self.both[..],
-        )
-            .into_par_iter()
-            .with_min_len(STREAM_MIN_LEN)
-            .for_each(|(divergence, forces, both)| (*divergence, *forces) = *both);
-        self.finish_continuity();
         now = lap(&mut self.counters.pair_loop_s, now);
-        self.finish_momentum(t);
+        // Both rates in one pass over the particles, straight from the
+        // fused sums (a copy into the two passes' sums was one more pass).
+        let (p, smoothing, walls, sums) = (
+            &self.particles,
+            self.smoothing,
+            self.walls.as_ref(),
+            &self.both,
+        );
+        let r = &mut self.rates;
+        let ratio_and_pairs = in_chunks(&mut r.drho, &mut r.dh)
+            .zip(in_chunks(&mut r.ax, &mut r.ay))
+            .map(|((first, (drho, dh)), (_, (ax, ay)))| {
+                continuity_rates(p, smoothing, first, drho, dh, |i| sums[i].0);
+                accelerations(p, walls, t, first, ax, ay, |i| sums[i].1)
+            })
+            .reduce(|| (f64::INFINITY, 0), smaller_ratio_and_sum);
+        self.note_momentum(ratio_and_pairs);
         lap(&mut self.counters.walls_s, now);
         self.counters.evaluations += 1;
     }
@@ -586,14 +593,9 @@ impl Simulation {
     fn finish_continuity(&mut self) {
         let (p, smoothing, sums) = (&self.particles, self.smoothing, &self.divergence);
         let r = &mut self.rates;
-        (&mut r.drho[..], &mut r.dh[..])
-            .into_par_iter()
-            .enumerate()
-            .with_min_len(MODEL_MIN_LEN)
-            .for_each(|(i, (drho, dh))| {
-                *drho = density_rate(p.rho[i], &sums[i]);
-                *dh = smoothing.rate(p.h[i], -sums[i].mass_div / p.rho[i]);
-            });
+        in_chunks(&mut r.drho, &mut r.dh).for_each(|(first, (drho, dh))| {
+            continuity_rates(p, smoothing, first, drho, dh, |i| sums[i]);
+        });
     }
 
     /// The zeroth-order Shepard filter on the fluid densities at the current
@@ -641,31 +643,17 @@ impl Simulation {
     fn finish_momentum(&mut self, t: f64) {
         let (p, walls, sums) = (&self.particles, self.walls.as_ref(), &self.forces);
         let r = &mut self.rates;
-        let chunks = r.ax.par_chunks_mut(MODEL_MIN_LEN);
-        let (smallest_ratio, pairs) = (chunks, r.ay.par_chunks_mut(MODEL_MIN_LEN))
-            .into_par_iter()
-            .enumerate()
-            .map(|(chunk, (ax, ay))| {
-                let first = chunk * MODEL_MIN_LEN;
-                walls.accelerations(t, p, first, ax, ay);
-                let mut smallest = f64::INFINITY;
-                let mut pairs = 0;
-                for (k, (ax, ay)) in ax.iter_mut().zip(ay).enumerate() {
-                    let i = first + k;
-                    pairs += u64::from(sums[i].pairs);
-                    if p.kind[i] != kind::FLUID {
-                        // Wall particles are never integrated (DBC).
-                        (*ax, *ay) = (0.0, 0.0);
-                        continue;
-                    }
-                    [*ax, *ay] = acceleration(&sums[i], [*ax, *ay]);
-                    smallest = smallest.min(h_over_accel(p.h[i], (*ax * *ax + *ay * *ay).sqrt()));
-                }
-                (smallest, pairs)
-            })
-            .reduce(|| (f64::INFINITY, 0), |a, b| (a.0.min(b.0), a.1 + b.1));
+        let ratio_and_pairs = in_chunks(&mut r.ax, &mut r.ay)
+            .map(|(first, (ax, ay))| accelerations(p, walls, t, first, ax, ay, |i| sums[i]))
+            .reduce(|| (f64::INFINITY, 0), smaller_ratio_and_sum);
+        self.note_momentum(ratio_and_pairs);
+    }
+
+    /// The force step of the smallest h/|a| ratio of a momentum pass, and
+    /// its counts (the pairs it evaluated).
+    fn note_momentum(&mut self, (smallest_ratio, pairs): (f64, u64)) {
         self.force_step = force_step_of_ratio(smallest_ratio);
-        self.counters.particle_evaluations += p.len() as u64;
+        self.counters.particle_evaluations += self.particles.len() as u64;
         self.counters.pairs += pairs;
     }
 
@@ -725,6 +713,72 @@ impl Simulation {
         }
         by_id.iter().sum()
     }
+}
+
+/// Per-particle arrays `a` and `b` in parallel chunks of [`MODEL_MIN_LEN`]
+/// particles, each with its first particle's index.
+fn in_chunks<'a>(
+    a: &'a mut [f64],
+    b: &'a mut [f64],
+) -> impl IndexedParallelIterator<Item = (usize, (&'a mut [f64], &'a mut [f64]))> {
+    let chunks = a
+        .par_chunks_mut(MODEL_MIN_LEN)
+        .zip(b.par_chunks_mut(MODEL_MIN_LEN));
+    chunks
+        .enumerate()
+        .map(|(c, chunk)| (c * MODEL_MIN_LEN, chunk))
+}
+
+/// drho/dt (Eq. (1)) and dh/dt (Eq. (17)) of the particles from `first`
+/// on (as many as `drho` holds), from their continuity sums `sums(i)`.
+fn continuity_rates(
+    p: &Particles,
+    smoothing: SmoothingLength,
+    first: usize,
+    drho: &mut [f64],
+    dh: &mut [f64],
+    sums: impl Fn(usize) -> DivergenceSums,
+) {
+    for (k, (drho, dh)) in drho.iter_mut().zip(dh).enumerate() {
+        let (i, sums) = (first + k, sums(first + k));
+        *drho = density_rate(p.rho[i], &sums);
+        *dh = smoothing.rate(p.h[i], -sums.mass_div / p.rho[i]);
+    }
+}
+
+/// The accelerations of the particles from `first` on (Eq. (15) from their
+/// momentum sums `sums(i)`, the walls, gravity; zero for wall particles),
+/// with their smallest ratio h/|a| (for the force step) and the pairs
+/// their sums counted.
+fn accelerations(
+    p: &Particles,
+    walls: &dyn WallModel,
+    t: f64,
+    first: usize,
+    ax: &mut [f64],
+    ay: &mut [f64],
+    sums: impl Fn(usize) -> ForceSums,
+) -> (f64, u64) {
+    walls.accelerations(t, p, first, ax, ay);
+    let mut smallest = f64::INFINITY;
+    let mut pairs = 0;
+    for (k, (ax, ay)) in ax.iter_mut().zip(ay).enumerate() {
+        let (i, sums) = (first + k, sums(first + k));
+        pairs += u64::from(sums.pairs);
+        if p.kind[i] != kind::FLUID {
+            // Wall particles are never integrated (DBC).
+            (*ax, *ay) = (0.0, 0.0);
+            continue;
+        }
+        [*ax, *ay] = acceleration(&sums, [*ax, *ay]);
+        smallest = smallest.min(h_over_accel(p.h[i], (*ax * *ax + *ay * *ay).sqrt()));
+    }
+    (smallest, pairs)
+}
+
+/// The reduction of [`accelerations`]' results over chunks.
+fn smaller_ratio_and_sum(a: (f64, u64), b: (f64, u64)) -> (f64, u64) {
+    (a.0.min(b.0), a.1 + b.1)
 }
 
 #[cfg(test)]
