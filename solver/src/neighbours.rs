@@ -288,8 +288,8 @@ impl NeighbourList {
             last += count;
             self.start.push(last);
         }
-        // The blocks' rows joined in parallel (a serial copy was a tenth of
-        // the 2-thread build).
+        // The blocks' rows joined in parallel (serial, the copy was about a
+        // twentieth of a 1-thread build).
         let mut j = std::mem::take(&mut self.j);
         j.resize(last as usize, 0);
         self.split_at_blocks(&mut j)
@@ -298,9 +298,9 @@ impl NeighbourList {
             .for_each(|(to, (_, js))| to.copy_from_slice(js));
         self.j = j;
         self.find_mates();
-        self.x_ref.clone_from(x);
-        self.y_ref.clone_from(y);
-        self.h_ref.clone_from(h);
+        [(&mut self.x_ref, x), (&mut self.y_ref, y), (&mut self.h_ref, h)]
+            .into_par_iter()
+            .for_each(|(to, from)| to.clone_from(from));
         self.skin = skin;
         self.generation = BUILDS.fetch_add(1, Ordering::Relaxed) + 1;
     }
