@@ -298,9 +298,13 @@ impl NeighbourList {
             .for_each(|(to, (_, js))| to.copy_from_slice(js));
         self.j = j;
         self.find_mates();
-        [(&mut self.x_ref, x), (&mut self.y_ref, y), (&mut self.h_ref, h)]
-            .into_par_iter()
-            .for_each(|(to, from)| to.clone_from(from));
+        [
+            (&mut self.x_ref, x),
+            (&mut self.y_ref, y),
+            (&mut self.h_ref, h),
+        ]
+        .into_par_iter()
+        .for_each(|(to, from)| to.clone_from(from));
         self.skin = skin;
         self.generation = BUILDS.fetch_add(1, Ordering::Relaxed) + 1;
     }

@@ -36,7 +36,10 @@ impl Tait {
 /// at most a few units in the last place), else by `powf`.
 #[inline]
 fn power(x: f64, e: f64) -> f64 {
-    if e == e.trunc() && e.abs() <= 16.0 {
+    // Whole by a round trip through an integer (exact within +-16), not
+    // by `trunc`: without SSE4.1 that is a libm call (1 % of the modern
+    // case).
+    if e.abs() <= 16.0 && f64::from(e as i32) == e {
         let n = whole_power(x, e.abs() as u32);
         if e < 0.0 { 1.0 / n } else { n }
     } else {
@@ -99,6 +102,17 @@ mod tests {
                     expected.to_bits(),
                     "{x}^{e}: {got} != {expected}"
                 );
+            }
+        }
+    }
+
+    /// Exponents that are not small whole numbers take `powf`'s bits.
+    #[test]
+    fn other_powers_are_the_bits_of_powf() {
+        for e in [0.5, 2.75, -3.25, 16.5, 17.0, -17.0, 40.0, f64::NAN] {
+            for x in [0.9, 1.0, 1.1, 2.0] {
+                let (got, expected) = (power(x, e), x.powf(e));
+                assert_eq!(got.to_bits(), expected.to_bits(), "{x}^{e}");
             }
         }
     }
