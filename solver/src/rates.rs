@@ -36,6 +36,7 @@ use crate::diffusion::{DensityDiffusion, NoDiffusion};
 use crate::kernel::Kernel;
 use crate::lanes::{self, Lanes, MAX_LANES};
 use crate::neighbours::{BLOCK, NeighbourList};
+use crate::tasks::PAIR_BLOCKS_MAX_LEN;
 use crate::viscosity::{ViscosityCoefficients, monaghan_viscosity};
 
 /// What the pair loop reads of each particle, packed so that a neighbour's
@@ -702,6 +703,7 @@ pub fn pair_sums<K: Kernel, I: PairInteraction>(
         .zip(list.split_at_blocks(f))
         .zip(list.split_at_blocks(shared))
         .enumerate()
+        .with_max_len(PAIR_BLOCKS_MAX_LEN)
         .for_each(|(b, ((inside, f), shared))| {
             pass.shared_of_block(width, replay, b, (inside, f, shared));
         });
@@ -714,6 +716,7 @@ pub fn pair_sums<K: Kernel, I: PairInteraction>(
         .zip(count.par_chunks_mut(BLOCK))
         .zip(out.par_chunks_mut(BLOCK))
         .enumerate()
+        .with_max_len(PAIR_BLOCKS_MAX_LEN)
         .for_each(|(b, (((js, slots), counts), sums))| {
             let base = list.offset(b * BLOCK);
             for (k, (count, sum)) in counts.iter_mut().zip(sums).enumerate() {

@@ -13,3 +13,12 @@ pub const MODEL_MIN_LEN: usize = 256;
 /// kicks, the drift, copies, the list's staleness test): below this a split
 /// costs more than it saves.
 pub const STREAM_MIN_LEN: usize = 4096;
+
+/// Most blocks per task in the pair loop's passes: rayon splits a loop only
+/// as deep as its thread count asks unless a task is stolen, so a thread
+/// the host holds up can keep a quarter of a pass to itself while the other
+/// waits; tasks of at most four blocks leave the other thread work to take.
+/// Modern bench on 2 threads against unbounded tasks (interleaved, the
+/// calm runs): 1.85x / 1.88x the 1-thread rate against 1.83x / 1.85x
+/// (medians of two series), one thread unchanged.
+pub const PAIR_BLOCKS_MAX_LEN: usize = 4;
