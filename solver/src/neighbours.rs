@@ -288,8 +288,8 @@ impl NeighbourList {
             last += count;
             self.start.push(last);
         }
-        // The blocks' rows joined in parallel (serial, the copy was about a
-        // twentieth of a 1-thread build).
+        // The blocks' rows joined in parallel: the serial copy was about a
+        // twentieth of a 1-thread build.
         let mut j = std::mem::take(&mut self.j);
         j.resize(last as usize, 0);
         self.split_at_blocks(&mut j)
@@ -368,20 +368,28 @@ impl NeighbourList {
 
     /// `slots` (one entry per candidate slot) split at block boundaries:
     /// block b holds the slots of particles b BLOCK .. (b + 1) BLOCK.
-    pub fn split_at_blocks<'a, T>(&self, mut slots: &'a mut [T]) -> Vec<&'a mut [T]> {
+    pub fn split_at_blocks<'a, T>(&self, slots: &'a mut [T]) -> Vec<&'a mut [T]> {
         let n = self.particles();
         assert_eq!(slots.len(), self.offset(n), "one entry per slot");
-        let mut blocks = Vec::with_capacity(n.div_ceil(BLOCK));
-        let mut done = 0;
-        for b in 0..n.div_ceil(BLOCK) {
-            let end = self.offset(((b + 1) * BLOCK).min(n));
-            let (head, tail) = std::mem::take(&mut slots).split_at_mut(end - done);
-            blocks.push(head);
-            slots = tail;
-            done = end;
-        }
-        blocks
+        let ends = (1..=n.div_ceil(BLOCK)).map(|b| self.offset((b * BLOCK).min(n)));
+        split_at_ends(slots, ends)
     }
+}
+
+/// `slice` cut into consecutive parts ending at each of `ends` (ascending
+/// offsets into `slice`).
+pub fn split_at_ends<T>(
+    mut slice: &mut [T],
+    ends: impl IntoIterator<Item = usize>,
+) -> Vec<&mut [T]> {
+    let mut done = 0;
+    let mut parts = Vec::new();
+    for end in ends {
+        let (head, tail) = std::mem::take(&mut slice).split_at_mut(end - done);
+        parts.push(head);
+        (slice, done) = (tail, end);
+    }
+    parts
 }
 
 /// The extent of the points, [xmin, xmax, ymin, ymax].

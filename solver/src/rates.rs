@@ -35,7 +35,7 @@ use crate::constants::GRAVITY;
 use crate::diffusion::{DensityDiffusion, NoDiffusion};
 use crate::kernel::Kernel;
 use crate::lanes::{self, Lanes, MAX_LANES};
-use crate::neighbours::{BLOCK, NeighbourList};
+use crate::neighbours::{BLOCK, NeighbourList, split_at_ends};
 use crate::tasks::PAIR_BLOCKS_MAX_LEN;
 use crate::viscosity::{ViscosityCoefficients, monaghan_viscosity};
 
@@ -590,15 +590,8 @@ impl Groups {
             self.start.push(total);
         }
         self.groups.resize(total as usize, Group::default());
-        let mut rest = &mut self.groups[..];
-        let mut of_blocks = Vec::with_capacity(blocks.len());
-        for b in blocks {
-            let len = (self.start[b + 1] - self.start[b]) as usize;
-            let (head, tail) = std::mem::take(&mut rest).split_at_mut(len);
-            of_blocks.push(head);
-            rest = tail;
-        }
-        of_blocks
+        let ends = self.start[1..].iter().map(|&end| end as usize);
+        split_at_ends(&mut self.groups, ends)
             .into_par_iter()
             .enumerate()
             .for_each(|(b, groups)| {
