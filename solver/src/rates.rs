@@ -570,12 +570,10 @@ impl Groups {
     /// The groups of `list`'s upper pairs for `lanes` pairs at a time.
     fn build(&mut self, list: &NeighbourList, lanes: usize) {
         let n = list.particles();
-        let blocks = 0..n.div_ceil(BLOCK);
         let particles = |b: usize| b * BLOCK..((b + 1) * BLOCK).min(n);
         // Each block's count first, so that the blocks fill their own part
         // of one array in parallel.
-        let counts: Vec<u32> = blocks
-            .clone()
+        let counts: Vec<u32> = (0..n.div_ceil(BLOCK))
             .into_par_iter()
             .map(|b| {
                 let groups = particles(b).map(|i| list.upper(i).len().div_ceil(lanes));
