@@ -371,7 +371,7 @@ impl NeighbourList {
     pub fn split_at_blocks<'a, T>(&self, slots: &'a mut [T]) -> Vec<&'a mut [T]> {
         let n = self.particles();
         assert_eq!(slots.len(), self.offset(n), "one entry per slot");
-        let ends = (1..=n.div_ceil(BLOCK)).map(|b| self.offset((b * BLOCK).min(n)));
+        let ends = (1..n.div_ceil(BLOCK) + 1).map(|b| self.offset((b * BLOCK).min(n)));
         split_at_ends(slots, ends)
     }
 }
@@ -380,10 +380,10 @@ impl NeighbourList {
 /// offsets into `slice`).
 pub fn split_at_ends<T>(
     mut slice: &mut [T],
-    ends: impl IntoIterator<Item = usize>,
+    ends: impl ExactSizeIterator<Item = usize>,
 ) -> Vec<&mut [T]> {
     let mut done = 0;
-    let mut parts = Vec::new();
+    let mut parts = Vec::with_capacity(ends.len());
     for end in ends {
         let (head, tail) = std::mem::take(&mut slice).split_at_mut(end - done);
         parts.push(head);
